@@ -1,0 +1,1 @@
+//! The math core: pose samples in, triangulation, point location, weights, extrapolation, coverage.

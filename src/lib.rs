@@ -1,0 +1,4 @@
+//! posespace: a pose-space editor for character riggers.
+#![forbid(unsafe_code)]
+
+pub mod interp;

@@ -1,0 +1,2 @@
+//! The `posespace` binary.
+fn main() {}
