@@ -1,1 +1,2 @@
+//! Benchmarks of the interpolation engine (filled in with the engine).
 fn main() {}

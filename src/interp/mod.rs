@@ -1,1 +1,25 @@
 //! The math core: pose samples in, triangulation, point location, weights, extrapolation, coverage.
+//!
+//! Pure computation: this module reads no files and knows nothing of meshes, GPUs or widgets (a test
+//! checks its imports). [`PoseSpace::build`] triangulates the sample poses once; [`PoseSpace::weights`]
+//! and [`PoseSpace::evaluate`] turn a pose into blendshape weights by simplicial interpolation.
+
+mod affine;
+mod cells;
+mod complex;
+mod delaunay;
+mod error;
+mod exact;
+mod locate;
+mod nearest;
+mod options;
+mod pose_space;
+mod predicates;
+mod sanity;
+mod weights;
+
+pub use error::{BuildError, QueryError};
+pub use locate::Locator;
+pub use options::{BuildOptions, Extrapolation};
+pub use pose_space::{Evaluation, Location, MAX_DOFS, POSE_TOLERANCE, PoseSpace, SimplexInfo};
+pub use weights::{BatchWeights, Weights};

@@ -1,0 +1,413 @@
+//! From a Delaunay triangulation with arbitrary tie-breaks to the symmetric subdivision.
+//!
+//! Co-spherical poses (a square, a grid, a cube of combination poses) have no unique Delaunay
+//! triangulation; any diagonal the triangulator picks makes the weights depend on the input order and
+//! breaks mirror symmetry. This module merges the simplices of each co-spherical group back into its
+//! Delaunay *cell* (a convex polytope), then splits every non-simplicial cell canonically: each
+//! non-simplicial face, lowest dimension first, is coned from the centroid of its vertices, and the cell
+//! from its own centroid. A centroid is a *virtual vertex*: its weight is shared equally by the vertices
+//! of its face, so `Σ w_i x_i = q` still holds and every weight stays in `[0, 1]`. A face shared by two
+//! cells is split once and identically for both, so the weights agree across it.
+
+use super::delaunay::{NONE, Triangulation};
+use super::predicates::MAX_ORDER;
+use rustc_hash::FxHashMap;
+
+/// Relative tolerance below which a lifted determinant counts as "co-spherical".
+const COSPHERICAL_TOLERANCE: f64 = 1e-10;
+
+/// Relative distance below which a point counts as lying in an affine hull.
+const FLAT_TOLERANCE: f64 = 1e-9;
+
+/// The symmetric simplicial subdivision, before its geometry is precomputed.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Subdivision {
+    /// `dim + 1` vertex ids per simplex: ids below the sample count are samples, the rest virtual.
+    pub simplices: Vec<u32>,
+    /// For each virtual vertex (id `samples + i`), the samples whose centroid it is.
+    pub virtual_members: Vec<Vec<u32>>,
+    /// The Delaunay cells: the sample ids of each cell (simplicial or not), sorted.
+    pub cells: Vec<Vec<u32>>,
+    /// Cell index of each simplex of `simplices`.
+    pub cell_of_simplex: Vec<u32>,
+}
+
+/// Merges co-spherical simplices of `tri` into cells and splits the non-simplicial ones symmetrically.
+/// `points` holds the `tri.dim` coordinates of each sample.
+pub(crate) fn symmetric_subdivision(tri: &Triangulation, points: &[f64]) -> Subdivision {
+    let k = tri.dim;
+    let n_samples = (points.len() / k) as u32;
+    let groups = cospherical_groups(tri, points);
+    let mut splitter = Splitter {
+        dim: k,
+        points,
+        n_samples,
+        virtual_index: FxHashMap::default(),
+        virtual_members: Vec::new(),
+        memo: FxHashMap::default(),
+    };
+    let mut out = Subdivision::default();
+    for group in groups {
+        let cell_id = out.cells.len() as u32;
+        let mut cell_vertices: Vec<u32> = group
+            .iter()
+            .flat_map(|&s| tri.simplex(s as usize).iter().copied())
+            .collect();
+        cell_vertices.sort_unstable();
+        cell_vertices.dedup();
+        if group.len() == 1 {
+            out.simplices
+                .extend_from_slice(tri.simplex(group[0] as usize));
+            out.cell_of_simplex.push(cell_id);
+        } else {
+            let pieces: Vec<Vec<u32>> = group
+                .iter()
+                .map(|&s| {
+                    let mut v = tri.simplex(s as usize).to_vec();
+                    v.sort_unstable();
+                    v
+                })
+                .collect();
+            for simplex in splitter.split(&pieces, k) {
+                out.simplices.extend_from_slice(&simplex);
+                out.cell_of_simplex.push(cell_id);
+            }
+        }
+        out.cells.push(cell_vertices);
+    }
+    out.virtual_members = splitter.virtual_members;
+    out
+}
+
+/// Groups the simplices of `tri` into Delaunay cells: neighbours whose vertices are co-spherical.
+fn cospherical_groups(tri: &Triangulation, points: &[f64]) -> Vec<Vec<u32>> {
+    let k = tri.dim;
+    let mut parent: Vec<u32> = (0..tri.len() as u32).collect();
+    fn find(parent: &mut [u32], mut x: u32) -> u32 {
+        while parent[x as usize] != x {
+            parent[x as usize] = parent[parent[x as usize] as usize];
+            x = parent[x as usize];
+        }
+        x
+    }
+    let p = |v: u32| &points[v as usize * k..(v as usize + 1) * k];
+    for s in 0..tri.len() {
+        for (i, &t) in tri.neighbors_of(s).iter().enumerate() {
+            if t == NONE || (t as usize) < s {
+                continue;
+            }
+            let shared: Vec<u32> = tri
+                .simplex(s)
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i)
+                .map(|(_, &v)| v)
+                .collect();
+            let Some(&opposite) = tri.simplex(t as usize).iter().find(|v| !shared.contains(v))
+            else {
+                continue;
+            };
+            let refs: Vec<&[f64]> = tri.simplex(s).iter().map(|&v| p(v)).collect();
+            if relative_lifted_det(&refs, p(opposite)) <= COSPHERICAL_TOLERANCE {
+                let a = find(&mut parent, s as u32);
+                let b = find(&mut parent, t);
+                if a != b {
+                    parent[a.max(b) as usize] = a.min(b);
+                }
+            }
+        }
+    }
+    let mut by_root: FxHashMap<u32, Vec<u32>> = FxHashMap::default();
+    let mut order = Vec::new();
+    for s in 0..tri.len() as u32 {
+        let r = find(&mut parent, s);
+        let entry = by_root.entry(r).or_default();
+        if entry.is_empty() {
+            order.push(r);
+        }
+        entry.push(s);
+    }
+    order
+        .into_iter()
+        .filter_map(|r| by_root.remove(&r))
+        .collect()
+}
+
+/// `|det [y_i - q, |y_i - q|^2]| / prod_i |row_i|`: zero exactly when `q` is on the circumsphere.
+fn relative_lifted_det(simplex: &[&[f64]], q: &[f64]) -> f64 {
+    let k = q.len();
+    let n = k + 1;
+    let mut m = [0.0f64; MAX_ORDER * MAX_ORDER];
+    let mut scale = 1.0f64;
+    for (i, y) in simplex.iter().enumerate() {
+        let mut norm2 = 0.0;
+        for c in 0..k {
+            let v = y[c] - q[c];
+            m[i * n + c] = v;
+            norm2 += v * v;
+        }
+        m[i * n + k] = norm2;
+        scale *= (norm2 + norm2 * norm2).sqrt();
+    }
+    if scale == 0.0 {
+        return 0.0;
+    }
+    (determinant(&mut m[..n * n], n) / scale).abs()
+}
+
+/// Determinant by Gaussian elimination with partial pivoting (destroys `m`).
+pub(crate) fn determinant(m: &mut [f64], n: usize) -> f64 {
+    let mut det = 1.0;
+    for c in 0..n {
+        let mut pivot_row = c;
+        for r in c + 1..n {
+            if m[r * n + c].abs() > m[pivot_row * n + c].abs() {
+                pivot_row = r;
+            }
+        }
+        if m[pivot_row * n + c] == 0.0 {
+            return 0.0;
+        }
+        if pivot_row != c {
+            for j in 0..n {
+                m.swap(c * n + j, pivot_row * n + j);
+            }
+            det = -det;
+        }
+        let pivot = m[c * n + c];
+        det *= pivot;
+        for r in c + 1..n {
+            let f = m[r * n + c] / pivot;
+            for j in c + 1..n {
+                m[r * n + j] -= f * m[c * n + j];
+            }
+        }
+    }
+    det
+}
+
+/// Distance of `q` from the affine hull of `base`, relative to the spread of the points.
+fn relative_distance_to_affine_hull(base: &[&[f64]], q: &[f64]) -> f64 {
+    let k = q.len();
+    let origin = base[0];
+    let mut basis: Vec<Vec<f64>> = Vec::with_capacity(base.len());
+    let mut scale = 0.0f64;
+    for p in &base[1..] {
+        let mut r: Vec<f64> = (0..k).map(|c| p[c] - origin[c]).collect();
+        scale = scale.max(r.iter().map(|x| x * x).sum::<f64>().sqrt());
+        for b in &basis {
+            let dot: f64 = r.iter().zip(b).map(|(x, y)| x * y).sum();
+            r.iter_mut().zip(b).for_each(|(x, y)| *x -= dot * y);
+        }
+        let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if norm > 0.0 {
+            basis.push(r.iter().map(|x| x / norm).collect());
+        }
+    }
+    let mut r: Vec<f64> = (0..k).map(|c| q[c] - origin[c]).collect();
+    scale = scale.max(r.iter().map(|x| x * x).sum::<f64>().sqrt());
+    for b in &basis {
+        let dot: f64 = r.iter().zip(b).map(|(x, y)| x * y).sum();
+        r.iter_mut().zip(b).for_each(|(x, y)| *x -= dot * y);
+    }
+    if scale == 0.0 {
+        return 0.0;
+    }
+    r.iter().map(|x| x * x).sum::<f64>().sqrt() / scale
+}
+
+struct Splitter<'a> {
+    dim: usize,
+    points: &'a [f64],
+    n_samples: u32,
+    /// Virtual vertex id of each non-simplicial face, keyed by its sorted sample ids.
+    virtual_index: FxHashMap<Vec<u32>, u32>,
+    virtual_members: Vec<Vec<u32>>,
+    /// The split of each face already computed, keyed like `virtual_index`.
+    memo: FxHashMap<Vec<u32>, Vec<Vec<u32>>>,
+}
+
+impl Splitter<'_> {
+    fn point(&self, v: u32) -> &[f64] {
+        &self.points[v as usize * self.dim..(v as usize + 1) * self.dim]
+    }
+
+    /// Splits the `m`-polytope tiled by `pieces` (each `m + 1` sorted sample ids) into simplices.
+    fn split(&mut self, pieces: &[Vec<u32>], m: usize) -> Vec<Vec<u32>> {
+        if pieces.len() == 1 {
+            return pieces.to_vec();
+        }
+        let mut key: Vec<u32> = pieces.iter().flatten().copied().collect();
+        key.sort_unstable();
+        key.dedup();
+        if let Some(done) = self.memo.get(&key) {
+            return done.clone();
+        }
+        let center = match self.virtual_index.get(&key) {
+            Some(&id) => id,
+            None => {
+                let id = self.n_samples + self.virtual_members.len() as u32;
+                self.virtual_members.push(key.clone());
+                self.virtual_index.insert(key.clone(), id);
+                id
+            }
+        };
+        let mut result = Vec::new();
+        for facet in self.facets(pieces, m) {
+            for simplex in self.split(&facet, m - 1) {
+                let mut s = Vec::with_capacity(m + 1);
+                s.push(center);
+                s.extend_from_slice(&simplex);
+                result.push(s);
+            }
+        }
+        self.memo.insert(key, result.clone());
+        result
+    }
+
+    /// The facets of the polytope tiled by `pieces`, each as the list of boundary pieces lying in it.
+    fn facets(&self, pieces: &[Vec<u32>], m: usize) -> Vec<Vec<Vec<u32>>> {
+        // Boundary (m-1)-faces: faces of exactly one piece.
+        let mut count: FxHashMap<Vec<u32>, u32> = FxHashMap::default();
+        for piece in pieces {
+            for drop in 0..=m {
+                let face: Vec<u32> = piece
+                    .iter()
+                    .enumerate()
+                    .filter(|&(i, _)| i != drop)
+                    .map(|(_, &v)| v)
+                    .collect();
+                *count.entry(face).or_default() += 1;
+            }
+        }
+        let mut boundary: Vec<Vec<u32>> = count
+            .into_iter()
+            .filter(|&(_, c)| c == 1)
+            .map(|(f, _)| f)
+            .collect();
+        boundary.sort_unstable();
+        // Join boundary faces that share an (m-2)-face and lie in one hyperplane of the polytope.
+        let mut parent: Vec<usize> = (0..boundary.len()).collect();
+        fn find(parent: &mut [usize], mut x: usize) -> usize {
+            while parent[x] != x {
+                parent[x] = parent[parent[x]];
+                x = parent[x];
+            }
+            x
+        }
+        if m >= 2 {
+            let mut by_ridge: FxHashMap<Vec<u32>, Vec<usize>> = FxHashMap::default();
+            for (f, face) in boundary.iter().enumerate() {
+                for drop in 0..face.len() {
+                    let ridge: Vec<u32> = face
+                        .iter()
+                        .enumerate()
+                        .filter(|&(i, _)| i != drop)
+                        .map(|(_, &v)| v)
+                        .collect();
+                    by_ridge.entry(ridge).or_default().push(f);
+                }
+            }
+            let mut ridges: Vec<(Vec<u32>, Vec<usize>)> = by_ridge.into_iter().collect();
+            ridges.sort_unstable();
+            for (_, faces) in ridges {
+                for a in 0..faces.len() {
+                    for b in a + 1..faces.len() {
+                        let (fa, fb) = (faces[a].min(faces[b]), faces[a].max(faces[b]));
+                        let base: Vec<&[f64]> =
+                            boundary[fa].iter().map(|&v| self.point(v)).collect();
+                        let Some(&extra) = boundary[fb].iter().find(|v| !boundary[fa].contains(v))
+                        else {
+                            continue;
+                        };
+                        if relative_distance_to_affine_hull(&base, self.point(extra))
+                            <= FLAT_TOLERANCE
+                        {
+                            let ra = find(&mut parent, fa);
+                            let rb = find(&mut parent, fb);
+                            if ra != rb {
+                                parent[ra.max(rb)] = ra.min(rb);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let mut groups: Vec<Vec<Vec<u32>>> = Vec::new();
+        let mut slot: FxHashMap<usize, usize> = FxHashMap::default();
+        for f in 0..boundary.len() {
+            let r = find(&mut parent, f);
+            let g = *slot.entry(r).or_insert_with(|| {
+                groups.push(Vec::new());
+                groups.len() - 1
+            });
+            groups[g].push(boundary[f].clone());
+        }
+        groups
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::interp::delaunay::{lexicographic_priority, triangulate};
+
+    fn subdivide(points: &[f64], dim: usize) -> Subdivision {
+        let pr = lexicographic_priority(points, dim);
+        let tri = triangulate(points, dim, &pr).unwrap_or_else(|e| panic!("{e:?}"));
+        symmetric_subdivision(&tri, points)
+    }
+
+    #[test]
+    fn a_square_is_one_cell_coned_from_its_center() {
+        let pts = [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0];
+        let sub = subdivide(&pts, 2);
+        assert_eq!(sub.cells, vec![vec![0, 1, 2, 3]]);
+        assert_eq!(sub.virtual_members, vec![vec![0, 1, 2, 3]]);
+        assert_eq!(
+            sub.simplices.len() / 3,
+            4,
+            "four triangles around the center"
+        );
+        assert!(sub.simplices.chunks(3).all(|s| s.contains(&4)));
+    }
+
+    #[test]
+    fn a_cube_splits_its_square_faces_then_itself() {
+        let mut pts = Vec::new();
+        for i in 0..8 {
+            pts.extend([(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64]);
+        }
+        let sub = subdivide(&pts, 3);
+        assert_eq!(sub.cells.len(), 1);
+        // Six square faces and the cube: seven centroids; 6 faces x 4 edges = 24 tetrahedra.
+        assert_eq!(sub.virtual_members.len(), 7);
+        assert_eq!(sub.simplices.len() / 4, 24);
+    }
+
+    #[test]
+    fn a_grid_shares_its_split_faces_between_cells() {
+        // 3 x 3 x 2 grid: 4 cubes; every shared square face gets one centroid.
+        let mut pts = Vec::new();
+        for z in 0..2 {
+            for y in 0..3 {
+                for x in 0..3 {
+                    pts.extend([x as f64, y as f64, z as f64]);
+                }
+            }
+        }
+        let sub = subdivide(&pts, 3);
+        assert_eq!(sub.cells.len(), 4);
+        // Faces: 4 cubes x 6 = 24, minus 4 shared = 20 distinct squares; plus 4 cube centers.
+        assert_eq!(sub.virtual_members.len(), 24);
+        assert_eq!(sub.simplices.len() / 4, 4 * 24);
+    }
+
+    #[test]
+    fn general_position_needs_no_virtual_vertices() {
+        let pts = [0.0, 0.0, 1.0, 0.1, 0.2, 1.0, 0.9, 0.8, 0.45, 0.35];
+        let sub = subdivide(&pts, 2);
+        assert!(sub.virtual_members.is_empty());
+        assert_eq!(sub.cells.len(), sub.simplices.len() / 3);
+    }
+}

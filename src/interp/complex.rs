@@ -1,0 +1,436 @@
+//! The simplicial complex that queries run on: vertices (samples and virtual centroids), simplices
+//! with their precomputed barycentric maps, adjacency, and the hull boundary.
+
+use super::cells::{Subdivision, determinant};
+use super::delaunay::{NONE, Triangulation};
+use rustc_hash::FxHashMap;
+
+/// The triangulated pose space in its working coordinates (normalised, reduced to the affine rank).
+#[derive(Clone, Debug)]
+pub(crate) struct Complex {
+    /// Working dimension `k` (the affine rank of the samples), at least 1.
+    pub dim: usize,
+    /// Number of real samples; vertex ids at or above this are virtual.
+    pub n_samples: usize,
+    /// `dim` coordinates per vertex, samples first, then virtual centroids.
+    pub coords: Vec<f64>,
+    /// Samples whose centroid each virtual vertex is.
+    pub virtual_members: Vec<Vec<u32>>,
+    /// `dim + 1` vertex ids per simplex.
+    pub simplices: Vec<u32>,
+    /// Neighbour across the facet opposite each vertex, or `NONE` on the hull.
+    pub neighbors: Vec<u32>,
+    /// Per simplex: its first vertex (`dim` values), then the `dim × dim` inverse of its edge matrix.
+    affine: Vec<f64>,
+    /// Delaunay cell (index into `cells`) of each simplex.
+    pub cell_of_simplex: Vec<u32>,
+    /// Sample ids of each Delaunay cell.
+    pub cells: Vec<Vec<u32>>,
+    /// A simplex incident to each sample.
+    pub sample_simplex: Vec<u32>,
+    /// The hull boundary.
+    pub hull: Hull,
+    /// Whether co-spherical cells were split symmetrically (false only if that split failed).
+    pub symmetric: bool,
+}
+
+/// The boundary of the triangulated region: facets of simplices with no neighbour.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Hull {
+    /// `(simplex, slot)`: the facet of `simplex` opposite its vertex in `slot`.
+    pub facets: Vec<(u32, u32)>,
+    /// Per facet, `dim` neighbouring facets: the one across the ridge that omits each vertex slot of the
+    /// simplex other than `slot`, in slot order (the entry for `slot` itself is `NONE`). Stored with
+    /// stride `dim + 1`.
+    pub ridge_neighbors: Vec<u32>,
+    /// Outward unit normal per facet (`dim` values).
+    pub normals: Vec<f64>,
+    /// `normal · x` for points `x` of the facet's hyperplane.
+    pub offsets: Vec<f64>,
+    /// Per facet, `c_j = (∇λ_j · ∇λ_slot) / |∇λ_slot|^2` for each slot `j` (stride `dim + 1`): the
+    /// barycentric coordinates of the orthogonal projection onto the facet are `λ_j - λ_slot * c_j`.
+    pub projection: Vec<f64>,
+    /// Samples that are vertices of the hull.
+    pub samples: Vec<u32>,
+    /// Hull facet incident to each vertex (`NONE` for interior vertices).
+    pub vertex_facet: Vec<u32>,
+}
+
+/// Why the symmetric subdivision was rejected (the plain triangulation is used instead).
+#[derive(Debug)]
+struct Inconsistent;
+
+impl Complex {
+    /// Builds the query structure from the symmetric subdivision, or from the plain triangulation if the
+    /// subdivision is not a valid complex (possible only for nearly, not exactly, co-spherical input).
+    pub fn new(points: &[f64], dim: usize, tri: &Triangulation, sub: Subdivision) -> Self {
+        let n_samples = points.len() / dim;
+        if sub.virtual_members.is_empty() {
+            // No co-spherical cell: the triangulation is already the answer, adjacency included.
+            let cells = (0..tri.len()).map(|s| {
+                let mut c = tri.simplex(s).to_vec();
+                c.sort_unstable();
+                c
+            });
+            return Self::assemble(
+                points.to_vec(),
+                n_samples,
+                dim,
+                Vec::new(),
+                tri.simplices.clone(),
+                tri.neighbors.clone(),
+                (0..tri.len() as u32).collect(),
+                cells.collect(),
+                true,
+            );
+        }
+        let mut coords = points.to_vec();
+        for members in &sub.virtual_members {
+            for c in 0..dim {
+                let mean = members
+                    .iter()
+                    .map(|&v| points[v as usize * dim + c])
+                    .sum::<f64>()
+                    / members.len() as f64;
+                coords.push(mean);
+            }
+        }
+        match facet_adjacency(&sub.simplices, dim) {
+            Ok(neighbors) if same_volume(&coords, &sub.simplices, points, tri, dim) => {
+                Self::assemble(
+                    coords,
+                    n_samples,
+                    dim,
+                    sub.virtual_members,
+                    sub.simplices,
+                    neighbors,
+                    sub.cell_of_simplex,
+                    sub.cells,
+                    true,
+                )
+            }
+            _ => {
+                let cells = (0..tri.len()).map(|s| {
+                    let mut c = tri.simplex(s).to_vec();
+                    c.sort_unstable();
+                    c
+                });
+                Self::assemble(
+                    points.to_vec(),
+                    n_samples,
+                    dim,
+                    Vec::new(),
+                    tri.simplices.clone(),
+                    tri.neighbors.clone(),
+                    (0..tri.len() as u32).collect(),
+                    cells.collect(),
+                    false,
+                )
+            }
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn assemble(
+        coords: Vec<f64>,
+        n_samples: usize,
+        dim: usize,
+        virtual_members: Vec<Vec<u32>>,
+        simplices: Vec<u32>,
+        neighbors: Vec<u32>,
+        cell_of_simplex: Vec<u32>,
+        cells: Vec<Vec<u32>>,
+        symmetric: bool,
+    ) -> Self {
+        let w = dim + 1;
+        let count = simplices.len() / w;
+        let mut affine = Vec::with_capacity(count * (dim + dim * dim));
+        for s in 0..count {
+            let v = &simplices[s * w..(s + 1) * w];
+            let origin = &coords[v[0] as usize * dim..(v[0] as usize + 1) * dim];
+            affine.extend_from_slice(origin);
+            // Edge matrix E with columns v_j - v_0; store E^-1 row-major.
+            let mut e = vec![0.0; dim * dim];
+            for j in 1..=dim {
+                for c in 0..dim {
+                    e[c * dim + (j - 1)] = coords[v[j] as usize * dim + c] - origin[c];
+                }
+            }
+            affine.extend_from_slice(&invert(&e, dim));
+        }
+        let mut sample_simplex = vec![NONE; n_samples];
+        for s in 0..count {
+            for &v in &simplices[s * w..(s + 1) * w] {
+                if (v as usize) < n_samples && sample_simplex[v as usize] == NONE {
+                    sample_simplex[v as usize] = s as u32;
+                }
+            }
+        }
+        let mut complex = Self {
+            dim,
+            n_samples,
+            coords,
+            virtual_members,
+            simplices,
+            neighbors,
+            affine,
+            cell_of_simplex,
+            cells,
+            sample_simplex,
+            hull: Hull::default(),
+            symmetric,
+        };
+        complex.hull = complex.build_hull();
+        complex
+    }
+
+    /// Number of simplices.
+    pub fn len(&self) -> usize {
+        self.simplices.len() / (self.dim + 1)
+    }
+
+    /// Vertex ids of simplex `s`.
+    pub fn simplex(&self, s: usize) -> &[u32] {
+        let w = self.dim + 1;
+        &self.simplices[s * w..(s + 1) * w]
+    }
+
+    /// Neighbour of simplex `s` across the facet opposite slot `i`.
+    pub fn neighbor(&self, s: usize, i: usize) -> u32 {
+        self.neighbors[s * (self.dim + 1) + i]
+    }
+
+    /// Coordinates of vertex `v`.
+    pub fn vertex(&self, v: u32) -> &[f64] {
+        &self.coords[v as usize * self.dim..(v as usize + 1) * self.dim]
+    }
+
+    fn affine_of(&self, s: usize) -> (&[f64], &[f64]) {
+        let stride = self.dim + self.dim * self.dim;
+        let block = &self.affine[s * stride..(s + 1) * stride];
+        block.split_at(self.dim)
+    }
+
+    /// Barycentric coordinates of `z` in simplex `s`, written to `out[..dim + 1]`.
+    #[inline]
+    pub fn barycentric(&self, s: usize, z: &[f64], out: &mut [f64]) {
+        let k = self.dim;
+        let (origin, inv) = self.affine_of(s);
+        let mut rest = 1.0;
+        for j in 0..k {
+            let row = &inv[j * k..(j + 1) * k];
+            let mut acc = 0.0;
+            for c in 0..k {
+                acc += row[c] * (z[c] - origin[c]);
+            }
+            out[j + 1] = acc;
+            rest -= acc;
+        }
+        out[0] = rest;
+    }
+
+    /// Gradient of barycentric coordinate `slot` of simplex `s`, written to `out[..dim]`.
+    pub fn barycentric_gradient(&self, s: usize, slot: usize, out: &mut [f64]) {
+        let k = self.dim;
+        let (_, inv) = self.affine_of(s);
+        if slot == 0 {
+            for c in 0..k {
+                out[c] = -(0..k).map(|j| inv[j * k + c]).sum::<f64>();
+            }
+        } else {
+            out[..k].copy_from_slice(&inv[(slot - 1) * k..slot * k]);
+        }
+    }
+
+    fn build_hull(&self) -> Hull {
+        let k = self.dim;
+        let w = k + 1;
+        let mut hull = Hull {
+            vertex_facet: vec![NONE; self.coords.len() / k],
+            ..Hull::default()
+        };
+        let mut grad = vec![0.0; k];
+        let mut grad_j = vec![0.0; k];
+        for s in 0..self.len() {
+            for slot in 0..w {
+                if self.neighbor(s, slot) != NONE {
+                    continue;
+                }
+                let f = hull.facets.len() as u32;
+                hull.facets.push((s as u32, slot as u32));
+                self.barycentric_gradient(s, slot, &mut grad);
+                let g2: f64 = grad.iter().map(|x| x * x).sum();
+                let g = g2.sqrt();
+                // λ_slot decreases outwards, so the outward normal is -∇λ_slot.
+                let v = self.simplex(s)[(slot + 1) % w];
+                let on_facet = self.vertex(v);
+                let mut offset = 0.0;
+                for c in 0..k {
+                    let n = -grad[c] / g;
+                    hull.normals.push(n);
+                    offset += n * on_facet[c];
+                }
+                hull.offsets.push(offset);
+                for j in 0..w {
+                    self.barycentric_gradient(s, j, &mut grad_j);
+                    let dot: f64 = grad_j.iter().zip(&grad).map(|(a, b)| a * b).sum();
+                    hull.projection.push(if j == slot { 1.0 } else { dot / g2 });
+                }
+                for (j, &vertex) in self.simplex(s).iter().enumerate() {
+                    if j != slot && hull.vertex_facet[vertex as usize] == NONE {
+                        hull.vertex_facet[vertex as usize] = f;
+                    }
+                }
+            }
+        }
+        let mut samples: Vec<u32> = (0..self.n_samples as u32)
+            .filter(|&v| hull.vertex_facet[v as usize] != NONE)
+            .collect();
+        samples.sort_unstable();
+        hull.samples = samples;
+        // Ridge adjacency between hull facets.
+        hull.ridge_neighbors = vec![NONE; hull.facets.len() * w];
+        let mut open: FxHashMap<Vec<u32>, (u32, u32)> = FxHashMap::default();
+        for (f, &(s, slot)) in hull.facets.iter().enumerate() {
+            let verts = self.simplex(s as usize);
+            for j in 0..w {
+                if j == slot as usize {
+                    continue;
+                }
+                let mut ridge: Vec<u32> = (0..w)
+                    .filter(|&i| i != j && i != slot as usize)
+                    .map(|i| verts[i])
+                    .collect();
+                ridge.sort_unstable();
+                if let Some((g, gj)) = open.remove(&ridge) {
+                    hull.ridge_neighbors[f * w + j] = g;
+                    hull.ridge_neighbors[g as usize * w + gj as usize] = f as u32;
+                } else {
+                    open.insert(ridge, (f as u32, j as u32));
+                }
+            }
+        }
+        hull
+    }
+
+    /// Vertex ids of hull facet `f` and the slot of the simplex it omits.
+    pub fn hull_facet(&self, f: usize) -> (usize, usize) {
+        let (s, slot) = self.hull.facets[f];
+        (s as usize, slot as usize)
+    }
+
+    /// Spreads weights given on complex vertices onto samples (virtual vertices share theirs equally).
+    pub fn spread(&self, vertex: u32, weight: f64, out: &mut impl FnMut(u32, f64)) {
+        if (vertex as usize) < self.n_samples {
+            out(vertex, weight);
+        } else {
+            let members = &self.virtual_members[vertex as usize - self.n_samples];
+            let share = weight / members.len() as f64;
+            for &m in members {
+                out(m, share);
+            }
+        }
+    }
+}
+
+/// Inverse of a `dim × dim` matrix by Gauss–Jordan elimination with partial pivoting; a singular matrix
+/// yields zeros (its simplex then never reports containing a point).
+fn invert(m: &[f64], dim: usize) -> Vec<f64> {
+    let w = 2 * dim;
+    let mut a = vec![0.0; dim * w];
+    for r in 0..dim {
+        a[r * w..r * w + dim].copy_from_slice(&m[r * dim..(r + 1) * dim]);
+        a[r * w + dim + r] = 1.0;
+    }
+    for c in 0..dim {
+        let mut p = c;
+        for r in c + 1..dim {
+            if a[r * w + c].abs() > a[p * w + c].abs() {
+                p = r;
+            }
+        }
+        if a[p * w + c] == 0.0 {
+            return vec![0.0; dim * dim];
+        }
+        if p != c {
+            for j in 0..w {
+                a.swap(c * w + j, p * w + j);
+            }
+        }
+        let pivot = a[c * w + c];
+        for j in 0..w {
+            a[c * w + j] /= pivot;
+        }
+        for r in 0..dim {
+            if r != c {
+                let f = a[r * w + c];
+                if f != 0.0 {
+                    for j in 0..w {
+                        a[r * w + j] -= f * a[c * w + j];
+                    }
+                }
+            }
+        }
+    }
+    let mut inv = Vec::with_capacity(dim * dim);
+    for r in 0..dim {
+        inv.extend_from_slice(&a[r * w + dim..(r + 1) * w]);
+    }
+    inv
+}
+
+/// Neighbours by matching facets; fails if a facet is shared by more than two simplices.
+fn facet_adjacency(simplices: &[u32], dim: usize) -> Result<Vec<u32>, Inconsistent> {
+    let w = dim + 1;
+    let count = simplices.len() / w;
+    let mut neighbors = vec![NONE; simplices.len()];
+    let mut open: FxHashMap<Vec<u32>, (u32, u32)> = FxHashMap::default();
+    for s in 0..count {
+        let v = &simplices[s * w..(s + 1) * w];
+        for i in 0..w {
+            let mut facet: Vec<u32> = (0..w).filter(|&j| j != i).map(|j| v[j]).collect();
+            facet.sort_unstable();
+            if let Some((t, ti)) = open.remove(&facet) {
+                if neighbors[t as usize * w + ti as usize] != NONE {
+                    return Err(Inconsistent);
+                }
+                neighbors[s * w + i] = t;
+                neighbors[t as usize * w + ti as usize] = s as u32;
+            } else {
+                open.insert(facet, (s as u32, i as u32));
+            }
+        }
+    }
+    Ok(neighbors)
+}
+
+/// Whether the subdivision tiles the same volume as the triangulation with no overlap.
+fn same_volume(
+    coords: &[f64],
+    simplices: &[u32],
+    points: &[f64],
+    tri: &Triangulation,
+    dim: usize,
+) -> bool {
+    let volume = |coords: &[f64], simplices: &[u32]| -> (f64, f64) {
+        let w = dim + 1;
+        let mut total = 0.0;
+        let mut smallest = f64::INFINITY;
+        let mut e = vec![0.0; dim * dim];
+        for v in simplices.chunks(w) {
+            for j in 1..=dim {
+                for c in 0..dim {
+                    e[(j - 1) * dim + c] =
+                        coords[v[j] as usize * dim + c] - coords[v[0] as usize * dim + c];
+                }
+            }
+            let vol = determinant(&mut e, dim).abs();
+            total += vol;
+            smallest = smallest.min(vol);
+        }
+        (total, smallest)
+    };
+    let (sub_volume, smallest) = volume(coords, simplices);
+    let (tri_volume, _) = volume(points, &tri.simplices);
+    smallest > 0.0 && (sub_volume - tri_volume).abs() <= 1e-9 * tri_volume
+}

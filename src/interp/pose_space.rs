@@ -1,0 +1,551 @@
+//! [`PoseSpace`]: sample poses in, blendshape weights out.
+
+use super::affine::AffineFrame;
+use super::cells::symmetric_subdivision;
+use super::complex::Complex;
+use super::delaunay::{NONE, TriangulationError, lexicographic_priority, triangulate};
+use super::error::{BuildError, QueryError};
+use super::locate::{Landing, Locator, MAX_DIM};
+use super::options::{BuildOptions, Extrapolation};
+use super::weights::{BatchWeights, Weights};
+
+/// Most DOFs a pose space may have.
+pub const MAX_DOFS: usize = MAX_DIM;
+
+/// Normalised distance below which two poses are the same, and a direction counts as flat.
+pub const POSE_TOLERANCE: f64 = 1e-9;
+
+/// The triangulated pose space of one body region: its samples, their Delaunay triangulation (split
+/// symmetrically where co-spherical) and everything a query needs.
+///
+/// Built once per region; each query finds the simplex holding the normalised pose and returns its
+/// barycentric coordinates as blendshape weights (simplicial interpolation).
+#[derive(Clone, Debug)]
+pub struct PoseSpace {
+    dim: usize,
+    n_samples: usize,
+    lower: Vec<f64>,
+    width: Vec<f64>,
+    normalized: Vec<f64>,
+    frame: AffineFrame,
+    complex: Option<Complex>,
+    extrapolation: Extrapolation,
+    rest: Option<usize>,
+}
+
+/// Where a pose landed, the way `spade`'s `locate` answers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Location {
+    /// There is a single sample pose; it carries all the weight.
+    Single,
+    /// Inside (or on the boundary of) a simplex of the triangulation.
+    Inside {
+        /// Index of the simplex (see [`PoseSpace::simplex`]).
+        simplex: usize,
+    },
+    /// Outside the hull of the samples.
+    Outside {
+        /// Index of the simplex holding the nearest hull point.
+        simplex: usize,
+        /// Distance from the pose to the hull, in normalised units.
+        distance: f64,
+    },
+}
+
+/// Weights of a pose and where they came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluation {
+    /// The blendshape weights.
+    pub weights: Weights,
+    /// Where the pose landed.
+    pub location: Location,
+}
+
+/// A simplex of the triangulation, for drawing and export.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimplexInfo {
+    /// Its vertices: samples (`< num_samples()`) or virtual centroids (see [`PoseSpace::virtual_vertex`]).
+    pub vertices: Vec<usize>,
+    /// Index of the Delaunay cell it belongs to (see [`PoseSpace::cells`]).
+    pub cell: usize,
+}
+
+impl PoseSpace {
+    /// Builds the pose space of `samples` (one slice of DOF values per sample pose).
+    pub fn build<S: AsRef<[f64]>>(
+        samples: &[S],
+        options: &BuildOptions,
+    ) -> Result<Self, BuildError> {
+        let n = samples.len();
+        if n == 0 {
+            return Err(BuildError::NoSamples);
+        }
+        let dim = samples[0].as_ref().len();
+        if dim == 0 {
+            return Err(BuildError::NoDimensions);
+        }
+        if dim > MAX_DOFS {
+            return Err(BuildError::TooManyDimensions { dim, max: MAX_DOFS });
+        }
+        for (i, s) in samples.iter().enumerate() {
+            let s = s.as_ref();
+            if s.len() != dim {
+                return Err(BuildError::RaggedSample {
+                    sample: i,
+                    expected: dim,
+                    found: s.len(),
+                });
+            }
+            if let Some((dof, &value)) = s.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(BuildError::NonFinite {
+                    sample: i,
+                    dof,
+                    value,
+                });
+            }
+        }
+        let (lower, width) = normalisation(samples, dim, options.ranges.as_deref())?;
+        let mut normalized = Vec::with_capacity(n * dim);
+        for s in samples {
+            for (c, v) in s.as_ref().iter().enumerate() {
+                normalized.push((v - lower[c]) / width[c]);
+            }
+        }
+        find_duplicate(&normalized, dim)?;
+        let frame = AffineFrame::fit(&normalized, dim, POSE_TOLERANCE);
+        let k = frame.rank();
+        let complex = if k == 0 {
+            None
+        } else {
+            let mut working = vec![0.0; n * k];
+            for i in 0..n {
+                frame.project(
+                    &normalized[i * dim..(i + 1) * dim],
+                    &mut working[i * k..(i + 1) * k],
+                );
+            }
+            let priority = lexicographic_priority(&working, k);
+            let tri = triangulate(&working, k, &priority).map_err(|e| match e {
+                TriangulationError::Flat => {
+                    BuildError::Internal("samples unexpectedly flat".into())
+                }
+                TriangulationError::Internal(what) => BuildError::Internal(what.into()),
+            })?;
+            let sub = symmetric_subdivision(&tri, &working);
+            Some(Complex::new(&working, k, &tri, sub))
+        };
+        let space = Self {
+            dim,
+            n_samples: n,
+            lower,
+            width,
+            normalized,
+            frame,
+            complex,
+            extrapolation: options.extrapolation,
+            rest: options.rest,
+        };
+        space.check_extrapolation()?;
+        Ok(space)
+    }
+
+    fn check_extrapolation(&self) -> Result<(), BuildError> {
+        let needs_rest = |mode| match self.rest {
+            Some(r) if r < self.n_samples => Ok(r),
+            _ => Err(BuildError::MissingRest { mode }),
+        };
+        match self.extrapolation {
+            Extrapolation::Clamp => Ok(()),
+            Extrapolation::Fade { radius } => {
+                needs_rest("fade")?;
+                if radius.is_finite() && radius > 0.0 {
+                    Ok(())
+                } else {
+                    Err(BuildError::BadExtrapolation(format!(
+                        "fade radius {radius} must be positive"
+                    )))
+                }
+            }
+            Extrapolation::Radial => {
+                let rest = needs_rest("radial")?;
+                match &self.complex {
+                    Some(c) if c.hull.vertex_facet[rest] == NONE => Ok(()),
+                    _ => Err(BuildError::RestOnHull),
+                }
+            }
+        }
+    }
+
+    /// Number of DOFs `d`.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Dimension `k` of the affine hull of the samples (`k < d` for flat or few samples).
+    pub fn rank(&self) -> usize {
+        self.frame.rank()
+    }
+
+    /// Number of sample poses.
+    pub fn num_samples(&self) -> usize {
+        self.n_samples
+    }
+
+    /// The extrapolation mode.
+    pub fn extrapolation(&self) -> Extrapolation {
+        self.extrapolation
+    }
+
+    /// The rest pose, if one was given.
+    pub fn rest(&self) -> Option<usize> {
+        self.rest
+    }
+
+    /// The normalisation of each DOF as `(min, max)`: `min` maps to 0 and `max` to 1.
+    pub fn ranges(&self) -> Vec<(f64, f64)> {
+        self.lower
+            .iter()
+            .zip(&self.width)
+            .map(|(&l, &w)| (l, l + w))
+            .collect()
+    }
+
+    /// Maps a pose to normalised coordinates.
+    pub fn normalize(&self, pose: &[f64]) -> Vec<f64> {
+        pose.iter()
+            .zip(self.lower.iter().zip(&self.width))
+            .map(|(v, (l, w))| (v - l) / w)
+            .collect()
+    }
+
+    /// Maps normalised coordinates back to a pose.
+    pub fn denormalize(&self, u: &[f64]) -> Vec<f64> {
+        u.iter()
+            .zip(self.lower.iter().zip(&self.width))
+            .map(|(v, (l, w))| l + v * w)
+            .collect()
+    }
+
+    /// Normalised coordinates of sample `i`.
+    pub fn normalized_sample(&self, i: usize) -> &[f64] {
+        &self.normalized[i * self.dim..(i + 1) * self.dim]
+    }
+
+    /// The weights of `pose` (values in the DOFs' units). An invalid pose (wrong length, NaN) gives
+    /// empty weights: no shape on.
+    pub fn weights(&self, pose: &[f64]) -> Weights {
+        self.evaluate(pose, &mut Locator::default())
+            .map(|e| e.weights)
+            .unwrap_or_default()
+    }
+
+    /// Weights and location of `pose`, starting the search where `locator` last landed.
+    pub fn evaluate(&self, pose: &[f64], locator: &mut Locator) -> Result<Evaluation, QueryError> {
+        if pose.len() != self.dim {
+            return Err(QueryError::WrongLength {
+                expected: self.dim,
+                found: pose.len(),
+            });
+        }
+        if let Some((dof, &value)) = pose.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(QueryError::NonFinite { dof, value });
+        }
+        let u = self.normalize(pose);
+        Ok(self.evaluate_normalized(&u, locator))
+    }
+
+    /// Weights and location of a pose given in normalised coordinates (finite, `dim` values).
+    pub fn evaluate_normalized(&self, u: &[f64], locator: &mut Locator) -> Evaluation {
+        let mut pairs = Vec::with_capacity(2 * (self.rank() + 1));
+        let location = self.accumulate(u, locator, &mut |s, w| pairs.push((s as usize, w)));
+        Evaluation {
+            weights: Weights::from_pairs(pairs),
+            location,
+        }
+    }
+
+    /// Weights of many poses (`dim` values each, row-major, in the DOFs' units) into `out`, one row per
+    /// pose. Queries reuse one walk, so poses in a sensible order (an animation, a sweep) are cheapest.
+    pub fn weights_batch(&self, poses: &[f64], out: &mut BatchWeights) {
+        out.clear();
+        let mut locator = Locator::default();
+        let mut u = vec![0.0; self.dim];
+        let mut row: Vec<(u32, f64)> = Vec::with_capacity(4 * (self.rank() + 1));
+        for pose in poses.chunks_exact(self.dim) {
+            row.clear();
+            if pose.iter().all(|v| v.is_finite()) {
+                for c in 0..self.dim {
+                    u[c] = (pose[c] - self.lower[c]) / self.width[c];
+                }
+                self.accumulate(&u, &mut locator, &mut |s, w| row.push((s, w)));
+            }
+            push_row(&mut row, out);
+        }
+    }
+
+    /// Evaluates a normalised pose and reports `(sample, weight)` contributions (possibly repeating a
+    /// sample) to `emit`.
+    fn accumulate(
+        &self,
+        u: &[f64],
+        locator: &mut Locator,
+        emit: &mut impl FnMut(u32, f64),
+    ) -> Location {
+        let Some(complex) = &self.complex else {
+            return self.single(u, emit);
+        };
+        let k = complex.dim;
+        let mut z = [0.0; MAX_DIM];
+        let off_subspace = self.frame.project(u, &mut z[..k]).sqrt();
+        let mut landing = complex.locate(&z[..k], locator);
+        let in_subspace_distance = landing.outside.map_or(0.0, |(_, d)| d);
+        let distance = off_subspace.hypot(in_subspace_distance);
+        if distance <= POSE_TOLERANCE {
+            spread_landing(complex, &landing, 1.0, emit);
+            return Location::Inside {
+                simplex: landing.simplex as usize,
+            };
+        }
+        let location = Location::Outside {
+            simplex: landing.simplex as usize,
+            distance,
+        };
+        match self.extrapolation {
+            Extrapolation::Clamp => spread_landing(complex, &landing, 1.0, emit),
+            Extrapolation::Fade { radius } => {
+                let t = (distance / radius).min(1.0);
+                let fade = t * t * (3.0 - 2.0 * t);
+                spread_landing(complex, &landing, 1.0 - fade, emit);
+                if let Some(rest) = self.rest {
+                    emit(rest as u32, fade);
+                }
+            }
+            Extrapolation::Radial => {
+                if let Some(rest) = self.rest
+                    && landing.outside.is_some()
+                {
+                    let r = complex.vertex(rest as u32).to_vec();
+                    if let Some(exit) = complex.radial_exit(&r, &z[..k]) {
+                        landing = exit;
+                    }
+                }
+                spread_landing(complex, &landing, 1.0, emit);
+            }
+        }
+        location
+    }
+
+    fn single(&self, u: &[f64], emit: &mut impl FnMut(u32, f64)) -> Location {
+        let distance = u
+            .iter()
+            .zip(self.normalized_sample(0))
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        match self.extrapolation {
+            Extrapolation::Fade { radius } if distance > 0.0 => {
+                let t = (distance / radius).min(1.0);
+                let fade = t * t * (3.0 - 2.0 * t);
+                emit(0, 1.0 - fade);
+                if let Some(rest) = self.rest {
+                    emit(rest as u32, fade);
+                }
+            }
+            _ => emit(0, 1.0),
+        }
+        Location::Single
+    }
+
+    /// Number of simplices of the triangulation (0 for a single sample).
+    pub fn num_simplices(&self) -> usize {
+        self.complex.as_ref().map_or(0, Complex::len)
+    }
+
+    /// Simplex `s` of the triangulation.
+    pub fn simplex(&self, s: usize) -> SimplexInfo {
+        match &self.complex {
+            Some(c) => SimplexInfo {
+                vertices: c.simplex(s).iter().map(|&v| v as usize).collect(),
+                cell: c.cell_of_simplex[s] as usize,
+            },
+            None => SimplexInfo {
+                vertices: vec![0],
+                cell: 0,
+            },
+        }
+    }
+
+    /// The Delaunay cells: sample indices of each (more than `k + 1` where co-spherical).
+    pub fn cells(&self) -> Vec<Vec<usize>> {
+        match &self.complex {
+            Some(c) => c
+                .cells
+                .iter()
+                .map(|cell| cell.iter().map(|&v| v as usize).collect())
+                .collect(),
+            None => vec![vec![0]],
+        }
+    }
+
+    /// Number of virtual vertices (centroids of split co-spherical faces).
+    pub fn num_virtual_vertices(&self) -> usize {
+        self.complex.as_ref().map_or(0, |c| c.virtual_members.len())
+    }
+
+    /// The samples whose centroid virtual vertex `num_samples() + i` is; it shares its weight equally.
+    pub fn virtual_vertex(&self, i: usize) -> &[u32] {
+        self.complex
+            .as_ref()
+            .map_or(&[], |c| c.virtual_members[i].as_slice())
+    }
+
+    /// Normalised coordinates of a vertex of the triangulation (sample or virtual).
+    pub fn vertex_normalized(&self, v: usize) -> Vec<f64> {
+        match &self.complex {
+            Some(c) => self.frame.unproject(c.vertex(v as u32)),
+            None => self.normalized_sample(0).to_vec(),
+        }
+    }
+
+    /// The hull facets as vertex lists (each `k` vertices of the triangulation), for drawing and export.
+    pub fn hull_facets(&self) -> Vec<Vec<usize>> {
+        let Some(c) = &self.complex else {
+            return Vec::new();
+        };
+        (0..c.hull.facets.len())
+            .map(|f| {
+                let (s, slot) = c.hull_facet(f);
+                c.simplex(s)
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != slot)
+                    .map(|(_, &v)| v as usize)
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Whether co-spherical cells were split symmetrically (always, unless the input was so nearly
+    /// co-spherical that the split could not be made consistent; then the plain triangulation is used).
+    pub fn is_symmetric(&self) -> bool {
+        self.complex.as_ref().is_none_or(|c| c.symmetric)
+    }
+
+    /// Checks the invariants of the structure; returns a description of the first violation.
+    pub fn sanity_check(&self) -> Result<(), String> {
+        super::sanity::check(self.complex.as_ref(), self.n_samples)
+    }
+
+    pub(crate) fn complex(&self) -> Option<&Complex> {
+        self.complex.as_ref()
+    }
+
+    pub(crate) fn frame(&self) -> &AffineFrame {
+        &self.frame
+    }
+}
+
+fn spread_landing(
+    complex: &Complex,
+    landing: &Landing,
+    scale: f64,
+    emit: &mut impl FnMut(u32, f64),
+) {
+    if scale <= 0.0 {
+        return;
+    }
+    let verts = complex.simplex(landing.simplex as usize);
+    for (j, &v) in verts.iter().enumerate() {
+        let b = landing.bary[j] * scale;
+        if b > 0.0 {
+            complex.spread(v, b, emit);
+        }
+    }
+}
+
+fn push_row(row: &mut [(u32, f64)], out: &mut BatchWeights) {
+    row.sort_unstable_by_key(|e| e.0);
+    let mut last = u32::MAX;
+    for &(s, w) in row.iter() {
+        if s == last {
+            if let Some(v) = out.values.last_mut() {
+                *v += w;
+            }
+        } else {
+            out.samples.push(s);
+            out.values.push(w);
+            last = s;
+        }
+    }
+    out.offsets.push(out.samples.len());
+}
+
+fn normalisation<S: AsRef<[f64]>>(
+    samples: &[S],
+    dim: usize,
+    ranges: Option<&[(f64, f64)]>,
+) -> Result<(Vec<f64>, Vec<f64>), BuildError> {
+    match ranges {
+        Some(r) => {
+            if r.len() != dim {
+                return Err(BuildError::RangeCount {
+                    expected: dim,
+                    found: r.len(),
+                });
+            }
+            let mut lower = Vec::with_capacity(dim);
+            let mut width = Vec::with_capacity(dim);
+            for (dof, &(min, max)) in r.iter().enumerate() {
+                if !(min.is_finite() && max.is_finite() && max > min) {
+                    return Err(BuildError::BadRange { dof, min, max });
+                }
+                lower.push(min);
+                width.push(max - min);
+            }
+            Ok((lower, width))
+        }
+        None => {
+            let mut lower = vec![f64::INFINITY; dim];
+            let mut upper = vec![f64::NEG_INFINITY; dim];
+            for s in samples {
+                for (c, &v) in s.as_ref().iter().enumerate() {
+                    lower[c] = lower[c].min(v);
+                    upper[c] = upper[c].max(v);
+                }
+            }
+            // A DOF on which all samples agree gets unit width: it is flat and dropped anyway.
+            let width = lower
+                .iter()
+                .zip(&upper)
+                .map(|(l, u)| if u > l { u - l } else { 1.0 })
+                .collect();
+            Ok((lower, width))
+        }
+    }
+}
+
+/// Rejects two normalised samples closer than [`POSE_TOLERANCE`] in every coordinate.
+fn find_duplicate(normalized: &[f64], dim: usize) -> Result<(), BuildError> {
+    let n = normalized.len() / dim;
+    let p = |i: usize| &normalized[i * dim..(i + 1) * dim];
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| p(a)[0].total_cmp(&p(b)[0]));
+    for (at, &i) in order.iter().enumerate() {
+        for &j in &order[at + 1..] {
+            if p(j)[0] - p(i)[0] > POSE_TOLERANCE {
+                break;
+            }
+            if p(i)
+                .iter()
+                .zip(p(j))
+                .all(|(a, b)| (a - b).abs() <= POSE_TOLERANCE)
+            {
+                return Err(BuildError::DuplicatePoses {
+                    first: i.min(j),
+                    second: i.max(j),
+                });
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,335 @@
+//! Robust orientation and in-sphere predicates in up to 8 dimensions.
+//!
+//! Each predicate first evaluates its determinant in `f64` by Gaussian elimination with partial pivoting
+//! and a rigorous error bound (input rounding, Higham's backward error of LU, and a Hadamard-type bound
+//! of how far a determinant moves under row perturbations). Only when the bound cannot separate the value
+//! from zero is the sign computed exactly ([`super::exact`]). Exact zeros of the in-sphere test are then
+//! broken by *simulation of simplicity* on the lifted coordinate: point `i` is lifted to
+//! `|p_i|^2 + eps^(1 + priority_i)`, which turns the Delaunay triangulation into a regular triangulation
+//! with infinitesimal weights. That triangulation always exists, refines the Delaunay subdivision and
+//! needs no further tie-breaking; the co-spherical cells are recovered afterwards by merging.
+
+use super::exact::{self, Sign};
+use std::cmp::Ordering;
+
+/// Largest matrix order used: the lifted determinant in 8 dimensions.
+pub(crate) const MAX_ORDER: usize = 9;
+
+const UNIT_ROUNDOFF: f64 = f64::EPSILON * 0.5;
+
+/// Sign of an `n × n` determinant from its `f64` approximation, or `None` when rounding could flip it.
+///
+/// `m` is row-major and is overwritten by its LU factors; `row_err[i]` bounds the Euclidean norm of the
+/// error in row `i` of `m` against the exact matrix.
+fn filtered_det_sign(m: &mut [f64], n: usize, row_err: &mut [f64]) -> Option<Sign> {
+    let mut row_norm = [0.0f64; MAX_ORDER];
+    for i in 0..n {
+        let row = &m[i * n..(i + 1) * n];
+        row_norm[i] = row.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if row_norm[i] == 0.0 {
+            return None;
+        }
+    }
+    let mut negate = false;
+    for k in 0..n {
+        let mut pivot_row = k;
+        let mut best = m[k * n + k].abs();
+        for r in k + 1..n {
+            let v = m[r * n + k].abs();
+            if v > best {
+                best = v;
+                pivot_row = r;
+            }
+        }
+        if best == 0.0 {
+            return None;
+        }
+        if pivot_row != k {
+            for c in 0..n {
+                m.swap(k * n + c, pivot_row * n + c);
+            }
+            row_norm.swap(k, pivot_row);
+            row_err.swap(k, pivot_row);
+            negate = !negate;
+        }
+        let pivot = m[k * n + k];
+        for r in k + 1..n {
+            let factor = m[r * n + k] / pivot;
+            m[r * n + k] = factor;
+            for c in k + 1..n {
+                m[r * n + c] -= factor * m[k * n + c];
+            }
+        }
+    }
+    let gamma = (n as f64 * UNIT_ROUNDOFF) / (1.0 - n as f64 * UNIT_ROUNDOFF);
+    let mut upper_norm = [0.0f64; MAX_ORDER];
+    let mut det = 1.0f64;
+    for i in 0..n {
+        upper_norm[i] = m[i * n + i..(i + 1) * n]
+            .iter()
+            .map(|v| v * v)
+            .sum::<f64>()
+            .sqrt();
+        det *= m[i * n + i];
+    }
+    if !det.is_finite() || det.abs() < 1e-280 {
+        return None;
+    }
+    // |det(A + D) - det(A)| <= prod(|a_i| + |d_i|) - prod |a_i|, evaluated without cancellation.
+    let mut log_growth = 0.0f64;
+    let mut log_base = 0.0f64;
+    for i in 0..n {
+        let lu_row: f64 = (0..i)
+            .map(|k| m[i * n + k].abs() * upper_norm[k])
+            .sum::<f64>()
+            + upper_norm[i];
+        let lu_err = gamma * lu_row;
+        let base = row_norm[i] + row_err[i];
+        log_base += base.ln();
+        log_growth += ((row_err[i] + lu_err) / base).ln_1p();
+    }
+    let perturbation = log_base.exp() * log_growth.exp_m1();
+    let bound = 1.0001 * (perturbation + gamma * det.abs()) + 1e-300;
+    if det.abs() > bound {
+        let sign = det.partial_cmp(&0.0).unwrap_or(Ordering::Equal);
+        Some(if negate { sign.reverse() } else { sign })
+    } else {
+        None
+    }
+}
+
+/// Sign of `det [p_j - p_0]_{j=1..k}`: positive when the `k + 1` points are positively oriented.
+pub(crate) fn orient(points: &[&[f64]]) -> Sign {
+    let k = points.len() - 1;
+    let mut m = [0.0f64; MAX_ORDER * MAX_ORDER];
+    let mut err = [0.0f64; MAX_ORDER];
+    let p0 = points[0];
+    for j in 1..=k {
+        let mut norm2 = 0.0;
+        for c in 0..k {
+            let v = points[j][c] - p0[c];
+            m[(j - 1) * k + c] = v;
+            norm2 += v * v;
+        }
+        err[j - 1] = UNIT_ROUNDOFF * norm2.sqrt();
+    }
+    if let Some(sign) = filtered_det_sign(&mut m[..k * k], k, &mut err[..k]) {
+        return sign;
+    }
+    exact::orientation_sign(points)
+}
+
+/// Sign of the lifted determinant `det [y_i - q, |y_i - q|^2]_{i=0..k}`.
+///
+/// For a positively oriented simplex `y` (see [`orient`]) with `k` odd this is negative, and with `k` even
+/// positive, exactly when `q` lies strictly inside its circumsphere; [`insphere`] hides that parity.
+fn lifted(points: &[&[f64]], q: &[f64]) -> Sign {
+    let k = q.len();
+    let n = k + 1;
+    let mut m = [0.0f64; MAX_ORDER * MAX_ORDER];
+    let mut err = [0.0f64; MAX_ORDER];
+    for (i, y) in points.iter().enumerate() {
+        let mut norm2 = 0.0;
+        for c in 0..k {
+            let v = y[c] - q[c];
+            m[i * n + c] = v;
+            norm2 += v * v;
+        }
+        m[i * n + k] = norm2;
+        err[i] = UNIT_ROUNDOFF * norm2.sqrt() + (k as f64 + 4.0) * UNIT_ROUNDOFF * norm2;
+    }
+    if let Some(sign) = filtered_det_sign(&mut m[..n * n], n, &mut err[..n]) {
+        return sign;
+    }
+    exact::lifted_sign(points, q)
+}
+
+/// Where `q` lies against the circumsphere of a simplex, without tie-breaking.
+///
+/// `Greater` means strictly inside, `Less` strictly outside, `Equal` on the sphere. `simplex` must be
+/// positively oriented.
+pub(crate) fn insphere_exact(simplex: &[&[f64]], q: &[f64]) -> Sign {
+    let s = lifted(simplex, q);
+    // The homogeneous form has sign (-1)^k relative to `lifted`; inside is homogeneous > 0 (see tests).
+    if q.len() % 2 == 1 { s.reverse() } else { s }
+}
+
+/// Whether `q` conflicts with (lies inside the circumsphere of) a positively oriented simplex, with
+/// exact ties broken by simulation of simplicity.
+///
+/// `priority[i]` ranks `simplex[i]` and `q_priority` ranks `q` in one global total order (smaller ranks
+/// are perturbed more). The answer never is "on the sphere", and it depends only on the points and
+/// their ranks, so every cell that tests the same configuration agrees.
+pub(crate) fn insphere_perturbed(
+    simplex: &[&[f64]],
+    priority: &[u32],
+    q: &[f64],
+    q_priority: u32,
+) -> bool {
+    match insphere_exact(simplex, q) {
+        Ordering::Greater => return true,
+        Ordering::Less => return false,
+        Ordering::Equal => {}
+    }
+    // Homogeneous matrix H with rows [y_j, |y_j|^2 + w_j, 1] for j = 0..k and j = k + 1 for q.
+    // d det H / d w_j = (-1)^(j + k) * O_h(all points but j), with O_h the homogeneous orientation
+    // det [y, 1] = (-1)^k * orient. Inside <=> det H * O_h(simplex) > 0. The weight with the smallest
+    // priority dominates.
+    let k = q.len();
+    let mut order: [usize; MAX_ORDER + 1] = [0; MAX_ORDER + 1];
+    for (i, slot) in order.iter_mut().enumerate().take(k + 2) {
+        *slot = i;
+    }
+    let rank = |j: usize| if j == k + 1 { q_priority } else { priority[j] };
+    order[..k + 2].sort_unstable_by_key(|&j| rank(j));
+    let mut rest: [&[f64]; MAX_ORDER] = [&[]; MAX_ORDER];
+    for &j in &order[..k + 2] {
+        if j == k + 1 {
+            // Removing q leaves the simplex itself: cofactor (-1)^(2k+1) * O_h(simplex) => outside.
+            return false;
+        }
+        let mut n = 0;
+        for (i, p) in simplex.iter().enumerate() {
+            if i != j {
+                rest[n] = p;
+                n += 1;
+            }
+        }
+        rest[n] = q;
+        // O_h(points but j, in order) where q is last: with q moved from position k+1 to k... the
+        // remaining order is (y_0..y_k without y_j, q), which is exactly the row order of H minus row j.
+        let o = orient(&rest[..k + 1]);
+        if o == Ordering::Equal {
+            continue;
+        }
+        // cofactor sign: (-1)^(j+k) * (-1)^k * o = (-1)^j * o; O_h(simplex) = (-1)^k * (+1).
+        let cofactor_positive = (o == Ordering::Greater) == (j % 2 == 0);
+        let simplex_h_positive = k % 2 == 0;
+        return cofactor_positive == simplex_h_positive;
+    }
+    false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Circumcenter of a simplex by solving 2 (y_i - y_0) . c = |y_i|^2 - |y_0|^2.
+    fn circumsphere(s: &[Vec<f64>]) -> (Vec<f64>, f64) {
+        let k = s.len() - 1;
+        let mut a = vec![0.0; k * (k + 1)];
+        for i in 1..=k {
+            let mut rhs = 0.0;
+            for c in 0..k {
+                a[(i - 1) * (k + 1) + c] = 2.0 * (s[i][c] - s[0][c]);
+                rhs += s[i][c] * s[i][c] - s[0][c] * s[0][c];
+            }
+            a[(i - 1) * (k + 1) + k] = rhs;
+        }
+        // Gauss-Jordan.
+        for col in 0..k {
+            let piv = (col..k)
+                .max_by(|&x, &y| {
+                    a[x * (k + 1) + col]
+                        .abs()
+                        .total_cmp(&a[y * (k + 1) + col].abs())
+                })
+                .unwrap_or(col);
+            for c in 0..=k {
+                a.swap(col * (k + 1) + c, piv * (k + 1) + c);
+            }
+            let p = a[col * (k + 1) + col];
+            for r in 0..k {
+                if r != col {
+                    let f = a[r * (k + 1) + col] / p;
+                    for c in 0..=k {
+                        a[r * (k + 1) + c] -= f * a[col * (k + 1) + c];
+                    }
+                }
+            }
+        }
+        let center: Vec<f64> = (0..k)
+            .map(|c| a[c * (k + 1) + k] / a[c * (k + 1) + c])
+            .collect();
+        let r2 = (0..k).map(|c| (s[0][c] - center[c]).powi(2)).sum();
+        (center, r2)
+    }
+
+    #[test]
+    fn insphere_matches_circumsphere_distance_in_every_dimension() {
+        let mut seed = 7u64;
+        for k in 1..=8 {
+            let mut checked = 0;
+            while checked < 40 {
+                let mut s: Vec<Vec<f64>> = (0..=k)
+                    .map(|_| (0..k).map(|_| lcg(&mut seed)).collect())
+                    .collect();
+                let refs: Vec<&[f64]> = s.iter().map(|v| v.as_slice()).collect();
+                match orient(&refs) {
+                    Ordering::Less => s.swap(0, 1),
+                    Ordering::Equal => continue,
+                    Ordering::Greater => {}
+                }
+                let refs: Vec<&[f64]> = s.iter().map(|v| v.as_slice()).collect();
+                assert_eq!(orient(&refs), Ordering::Greater);
+                let (center, r2) = circumsphere(&s);
+                let q: Vec<f64> = (0..k).map(|_| lcg(&mut seed) * 1.5 - 0.25).collect();
+                let d2: f64 = (0..k).map(|c| (q[c] - center[c]).powi(2)).sum();
+                if (d2 - r2).abs() < 1e-6 * r2 {
+                    continue;
+                }
+                let expected = if d2 < r2 {
+                    Ordering::Greater
+                } else {
+                    Ordering::Less
+                };
+                assert_eq!(insphere_exact(&refs, &q), expected, "k = {k}");
+                checked += 1;
+            }
+        }
+    }
+
+    #[test]
+    fn filter_defers_to_exact_on_cospherical_points() {
+        // Points of a regular grid are co-spherical in many ways: the filter must not claim a sign.
+        let s: [&[f64]; 3] = [&[0.0, 0.0], &[1.0, 0.0], &[1.0, 1.0]];
+        assert_eq!(orient(&s), Ordering::Greater);
+        assert_eq!(insphere_exact(&s, &[0.0, 1.0]), Ordering::Equal);
+        // An (irrational-looking) rotation of the square: the corners are co-circular only approximately
+        // in f64, and the exact answer must be reported, whatever it is, consistently.
+        let a = 0.1f64.cos();
+        let b = 0.1f64.sin();
+        let r: [&[f64]; 3] = [&[0.0, 0.0], &[a, b], &[a - b, b + a]];
+        let q = [-b, a];
+        let first = insphere_exact(&r, &q);
+        assert_eq!(first, insphere_exact(&r, &q));
+    }
+
+    #[test]
+    fn perturbed_insphere_breaks_ties_consistently() {
+        // Square (0,0) (1,0) (1,1) (0,1): the two triangulations are decided by the ranks alone, and the
+        // triangle that keeps the fourth point out is the one the perturbation makes Delaunay.
+        let p: [&[f64]; 4] = [&[0.0, 0.0], &[1.0, 0.0], &[1.0, 1.0], &[0.0, 1.0]];
+        let ranks = [0u32, 1, 2, 3];
+        let t1 = [p[0], p[1], p[2]];
+        let t2 = [p[0], p[2], p[3]];
+        let in_t1 = insphere_perturbed(&t1, &[ranks[0], ranks[1], ranks[2]], p[3], ranks[3]);
+        let in_t2 = insphere_perturbed(&t2, &[ranks[0], ranks[2], ranks[3]], p[1], ranks[1]);
+        // Diagonal (0,2) is Delaunay iff neither opposite vertex conflicts; the other diagonal (1,3) is
+        // Delaunay iff both do not conflict with theirs. Exactly one diagonal wins.
+        let t3 = [p[0], p[1], p[3]];
+        let t4 = [p[1], p[2], p[3]];
+        let in_t3 = insphere_perturbed(&t3, &[ranks[0], ranks[1], ranks[3]], p[2], ranks[2]);
+        let in_t4 = insphere_perturbed(&t4, &[ranks[1], ranks[2], ranks[3]], p[0], ranks[0]);
+        assert_eq!(in_t1, in_t2);
+        assert_eq!(in_t3, in_t4);
+        assert_ne!(in_t1, in_t3);
+    }
+}
