@@ -1,0 +1,193 @@
+//! The CPU mesh model: meshes as triangle lists with morph targets and skin attributes,
+//! the node hierarchy with rest transforms, skins and animation clips. Everything is plain
+//! `Vec`s of glam types, ready for the renderer and for pose-space baking.
+
+mod animation;
+mod normals;
+mod shapes;
+mod skeleton;
+#[allow(dead_code)] // used by the importer, which lands next
+mod topology;
+mod transform;
+
+use glam::{Mat4, Vec3};
+
+pub use animation::{AnimatedProperty, Animation, AnimationChannel, ChannelValues, Interpolation};
+pub use normals::area_weighted_normals;
+pub use shapes::ShapeInfo;
+pub use skeleton::{Node, Skin};
+pub use transform::Transform;
+
+/// Everything imported from one glTF file.
+#[derive(Clone, Debug, Default)]
+pub struct MeshAsset {
+    /// The file's stem ("Fox" for `Fox.glb`), for display.
+    pub name: String,
+    /// All nodes of the file, in file order; indices elsewhere refer to this list.
+    pub nodes: Vec<Node>,
+    /// All meshes of the file, in file order.
+    pub meshes: Vec<Mesh>,
+    /// All skins of the file, in file order.
+    pub skins: Vec<Skin>,
+    /// Which node shows which mesh with which skin.
+    pub instances: Vec<MeshInstance>,
+    /// All animation clips of the file, in file order.
+    pub animations: Vec<Animation>,
+    /// What the importer had to fix or skip.
+    pub report: ImportReport,
+}
+
+/// A mesh: primitives that share one set of morph targets (shapes).
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    /// The mesh's name in the file, or `mesh{i}` when it has none.
+    pub name: String,
+    /// The drawable parts, each with its own vertices and material colour.
+    pub primitives: Vec<Primitive>,
+    /// One name per morph target: from `extras.targetNames`, else the target's POSITION
+    /// accessor name, else `target{i}`. Not necessarily unique; [`MeshAsset::shapes`] is.
+    pub target_names: Vec<String>,
+    /// The mesh's default morph weights, one per target (zeros when the file gives none).
+    pub default_weights: Vec<f32>,
+}
+
+/// One triangle list with its vertex attributes.
+#[derive(Clone, Debug, Default)]
+pub struct Primitive {
+    /// Vertex positions in the mesh's space.
+    pub positions: Vec<Vec3>,
+    /// Unit vertex normals, one per vertex (generated when the file has none).
+    pub normals: Vec<Vec3>,
+    /// Whether [`Primitive::normals`] were computed by the importer (area-weighted) rather
+    /// than read from the file.
+    pub normals_generated: bool,
+    /// Triangle list: three vertex indices per triangle, each `< positions.len()`.
+    /// Strips and fans are converted; non-indexed primitives get `0..n`.
+    pub indices: Vec<u32>,
+    /// Morph targets, indexed like [`Mesh::target_names`].
+    pub targets: Vec<MorphTarget>,
+    /// Skinning influences, when the primitive has `JOINTS_0` and `WEIGHTS_0`.
+    pub skin: Option<SkinAttributes>,
+    /// The material's `baseColorFactor` (linear RGBA), or opaque white without a material.
+    pub base_color: [f32; 4],
+}
+
+impl Primitive {
+    /// The number of vertices.
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// The number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+}
+
+/// One morph target of a primitive: per-vertex offsets added at weight 1.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MorphTarget {
+    /// Position offset per vertex (zeros when the target has no POSITION).
+    pub position_deltas: Vec<Vec3>,
+    /// Normal offset per vertex, when the file gives them.
+    pub normal_deltas: Option<Vec<Vec3>>,
+}
+
+impl MorphTarget {
+    /// The sum over vertices and components of |position delta|: a cheap fingerprint of a
+    /// shape, used to check imports against independent parsers.
+    pub fn position_l1(&self) -> f64 {
+        l1(&self.position_deltas)
+    }
+
+    /// How many vertices the target moves (position delta not exactly zero).
+    pub fn nonzero_vertices(&self) -> usize {
+        nonzero(&self.position_deltas)
+    }
+
+    /// Like [`MorphTarget::position_l1`] for the normal deltas; `None` without them.
+    pub fn normal_l1(&self) -> Option<f64> {
+        self.normal_deltas.as_deref().map(l1)
+    }
+
+    /// Like [`MorphTarget::nonzero_vertices`] for the normal deltas; `None` without them.
+    pub fn normal_nonzero_vertices(&self) -> Option<usize> {
+        self.normal_deltas.as_deref().map(nonzero)
+    }
+}
+
+fn l1(deltas: &[Vec3]) -> f64 {
+    deltas
+        .iter()
+        .map(|d| f64::from(d.x.abs()) + f64::from(d.y.abs()) + f64::from(d.z.abs()))
+        .sum()
+}
+
+fn nonzero(deltas: &[Vec3]) -> usize {
+    deltas.iter().filter(|d| **d != Vec3::ZERO).count()
+}
+
+/// Per-vertex skinning influences (glTF `JOINTS_0` / `WEIGHTS_0`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SkinAttributes {
+    /// Four joint slots per vertex, indexing [`Skin::joints`] of the instance's skin.
+    pub joints: Vec<[u16; 4]>,
+    /// Four weights per vertex, each `>= 0`, summing to 1 (the importer normalizes).
+    pub weights: Vec<[f32; 4]>,
+}
+
+/// A node that shows a mesh, optionally skinned.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MeshInstance {
+    /// Index into [`MeshAsset::nodes`].
+    pub node: usize,
+    /// Index into [`MeshAsset::meshes`].
+    pub mesh: usize,
+    /// Index into [`MeshAsset::skins`], when the node is skinned.
+    pub skin: Option<usize>,
+    /// The node's own morph weights, which override [`Mesh::default_weights`] when present.
+    pub weights: Option<Vec<f32>>,
+}
+
+/// What the importer fixed, generated or skipped, so a user can trust (or doubt) the result.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ImportReport {
+    /// Human-readable notes, one per issue (grouped per primitive, not per vertex).
+    pub warnings: Vec<String>,
+    /// Vertices whose skin weights did not sum to 1 (within 1e-3) and were normalized.
+    pub normalized_skin_weights: usize,
+    /// Joint slots with weight 0 whose out-of-range joint index was set to 0.
+    pub clamped_joint_indices: usize,
+    /// Primitives without normals in the file that got area-weighted normals.
+    pub generated_normals: usize,
+    /// Triangle strips and fans converted to triangle lists.
+    pub converted_primitives: usize,
+    /// Point and line primitives left out.
+    pub skipped_primitives: usize,
+}
+
+impl MeshAsset {
+    /// The rest (bind-time) local transform of every node, the starting point for posing.
+    pub fn rest_locals(&self) -> Vec<Transform> {
+        self.nodes.iter().map(|node| node.rest).collect()
+    }
+
+    /// World matrices (`world_from_node`) for every node, given each node's local transform.
+    /// Nodes beyond `locals.len()` use their rest transform. Safe on any hierarchy, even a
+    /// cyclic one built by hand (a cycle is cut where it closes).
+    pub fn world_from_local(&self, locals: &[Transform]) -> Vec<Mat4> {
+        skeleton::world_from_local(&self.nodes, locals)
+    }
+
+    /// Every morph target of every mesh as a named shape, `"{mesh}/{target}"`, unique across
+    /// the asset (clashes get `#2`, `#3`, ...). A target shared by a mesh's primitives is
+    /// one shape.
+    pub fn shapes(&self) -> Vec<ShapeInfo> {
+        shapes::shapes(&self.meshes)
+    }
+
+    /// The shape called `name` (as [`MeshAsset::shapes`] names it).
+    pub fn find_shape(&self, name: &str) -> Option<ShapeInfo> {
+        self.shapes().into_iter().find(|shape| shape.name == name)
+    }
+}
