@@ -1,18 +1,35 @@
-//! The CPU mesh model: meshes as triangle lists with morph targets and skin attributes,
-//! the node hierarchy with rest transforms, skins and animation clips. Everything is plain
-//! `Vec`s of glam types, ready for the renderer and for pose-space baking.
+//! The CPU mesh model and its glTF 2.0 importer.
+//!
+//! [`import_gltf`] reads a `.gltf` (with `data:` URIs or external buffers beside it) or a
+//! `.glb` into a [`MeshAsset`]: meshes as triangle lists with morph targets and skin
+//! attributes, the node hierarchy with rest transforms, skins and animation clips. Everything
+//! is plain `Vec`s of glam types, ready for the renderer and for pose-space baking.
+//!
+//! The importer treats every file as hostile: the `gltf` crate only parses and validates the
+//! JSON, and all binary data goes through a bounds-checked reader. Bad input yields an
+//! [`ImportError`] naming the file and the place in it, never a panic.
 
+mod accessor;
 mod animation;
+mod base64;
+mod buffers;
+mod error;
+mod glb;
+mod gltf_import;
+mod import_animation;
+mod import_mesh;
+mod import_scene;
 mod normals;
 mod shapes;
 mod skeleton;
-#[allow(dead_code)] // used by the importer, which lands next
 mod topology;
 mod transform;
 
 use glam::{Mat4, Vec3};
 
 pub use animation::{AnimatedProperty, Animation, AnimationChannel, ChannelValues, Interpolation};
+pub use error::{ImportError, ImportErrorKind};
+pub use gltf_import::{import_gltf, import_gltf_slice};
 pub use normals::area_weighted_normals;
 pub use shapes::ShapeInfo;
 pub use skeleton::{Node, Skin};

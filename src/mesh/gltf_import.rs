@@ -1,0 +1,181 @@
+//! Entry points of the glTF importer: container, JSON, validation, then the pieces.
+
+use std::path::Path;
+
+use gltf::json;
+use gltf::json::validation::Checked;
+
+use super::accessor::AccessorReader;
+use super::buffers::{self, BufferSources};
+use super::error::{ErrorContext, ImportError, ImportErrorKind};
+use super::{ImportReport, MeshAsset, glb, import_animation, import_mesh, import_scene};
+
+/// Required extensions we can honour: ones that only concern materials, textures or lights
+/// (which the importer ignores) and `KHR_mesh_quantization` (integer attributes, which the
+/// accessor reader decodes). Any other required extension is refused.
+const HARMLESS_REQUIRED_EXTENSIONS: &[&str] = &[
+    "KHR_mesh_quantization",
+    "KHR_texture_transform",
+    "KHR_texture_basisu",
+    "EXT_texture_webp",
+    "EXT_texture_avif",
+    "KHR_lights_punctual",
+    "KHR_materials_variants",
+];
+
+/// Imports a `.gltf` or `.glb` file. External buffers are read from the file's folder (and
+/// nowhere else).
+pub fn import_gltf(path: &Path) -> Result<MeshAsset, ImportError> {
+    let label = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|source| {
+        ErrorContext::new(&label).whole(ImportErrorKind::Io {
+            path: path.to_owned(),
+            source,
+        })
+    })?;
+    let base_dir = match path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent,
+        _ => Path::new("."),
+    };
+    import_gltf_slice(&bytes, Some(base_dir), &label)
+}
+
+/// Imports glTF from memory (`.gltf` JSON or `.glb` bytes). `label` names the source in
+/// errors and gives the asset its name; `base_dir` is the folder external buffers are read
+/// from, or `None` to refuse them (only `data:` URIs and the GLB BIN chunk then work).
+pub fn import_gltf_slice(
+    bytes: &[u8],
+    base_dir: Option<&Path>,
+    label: &str,
+) -> Result<MeshAsset, ImportError> {
+    let ctx = ErrorContext::new(label);
+    let (json_bytes, bin) = if glb::is_glb(bytes) {
+        let chunks = glb::split(bytes).map_err(|e| ctx.whole(ImportErrorKind::Container(e)))?;
+        (chunks.json, chunks.bin)
+    } else {
+        (bytes, None)
+    };
+    let mut report = ImportReport::default();
+    let root = parse_and_validate(json_bytes, ctx, &mut report)?;
+
+    let needed = needed_buffers(&root);
+    let sources = BufferSources { bin, base_dir };
+    let buffers = buffers::load(&root, &needed, sources, ctx)?;
+    let input_bytes = bytes.len() as u64 + buffers.iter().map(|b| b.len() as u64).sum::<u64>();
+    let reader = AccessorReader::new(&root, &buffers, input_bytes, ctx);
+
+    let nodes = import_scene::nodes(&root, ctx, &mut report)?;
+    let mut meshes = import_mesh::meshes(&root, &reader, ctx, &mut report)?;
+    let skins = import_scene::skins(&root, &reader, ctx)?;
+    let instances = import_scene::instances(&root, &mut meshes, &skins, ctx, &mut report)?;
+    let animations = import_animation::animations(&root, &reader, &meshes, ctx, &mut report)?;
+
+    let name = Path::new(label).file_stem().map_or_else(
+        || label.to_owned(),
+        |stem| stem.to_string_lossy().into_owned(),
+    );
+    Ok(MeshAsset {
+        name,
+        nodes,
+        meshes,
+        skins,
+        instances,
+        animations,
+        report,
+    })
+}
+
+/// Parses the JSON and runs the `gltf` crate's validation (index ranges, required fields),
+/// after guarding the one place where that validation itself would panic.
+fn parse_and_validate(
+    json_bytes: &[u8],
+    ctx: ErrorContext<'_>,
+    report: &mut ImportReport,
+) -> Result<json::Root, ImportError> {
+    let mut root: json::Root = json::deserialize::from_slice(json_bytes)
+        .map_err(|e| ctx.whole(ImportErrorKind::Json(e.to_string())))?;
+
+    for extension in std::mem::take(&mut root.extensions_required) {
+        let harmless = HARMLESS_REQUIRED_EXTENSIONS.contains(&extension.as_str())
+            || extension.starts_with("KHR_materials_");
+        if !harmless {
+            return Err(ctx.at(
+                "extensionsRequired",
+                ImportErrorKind::Unsupported(format!("required extension {extension}")),
+            ));
+        }
+        report.warnings.push(format!(
+            "required extension {extension} only affects what this importer ignores (or is decoded as plain data)"
+        ));
+    }
+
+    // gltf-json's primitive validation indexes `accessors[POSITION]` without a bounds check.
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let position = primitive
+                .attributes
+                .get(&Checked::Valid(json::mesh::Semantic::Positions));
+            if let Some(index) = position
+                && index.value() >= root.accessors.len()
+            {
+                return Err(ctx.at(
+                    format_args!("meshes[{m}].primitives[{p}].attributes.POSITION"),
+                    ImportErrorKind::Validation(format!(
+                        "accessor {} does not exist ({} accessors)",
+                        index.value(),
+                        root.accessors.len()
+                    )),
+                ));
+            }
+        }
+    }
+
+    match gltf::Document::from_json(root) {
+        Ok(document) => Ok(document.into_json()),
+        Err(gltf::Error::Validation(errors)) => {
+            let place = errors
+                .first()
+                .map(|(path, _)| path.to_string())
+                .unwrap_or_default();
+            let listed: Vec<String> = errors
+                .iter()
+                .take(5)
+                .map(|(path, error)| format!("{path}: {error}"))
+                .collect();
+            let more = errors.len().saturating_sub(listed.len());
+            let tail = if more > 0 {
+                format!(" (and {more} more)")
+            } else {
+                String::new()
+            };
+            Err(ctx.at(
+                place,
+                ImportErrorKind::Validation(format!("{}{tail}", listed.join("; "))),
+            ))
+        }
+        Err(other) => Err(ctx.whole(ImportErrorKind::Validation(other.to_string()))),
+    }
+}
+
+/// Which buffers hold accessor data (dense or sparse); only those are loaded, so a missing
+/// image-only buffer does not block the import.
+fn needed_buffers(root: &json::Root) -> Vec<bool> {
+    let mut needed = vec![false; root.buffers.len()];
+    let mut mark = |view: usize| {
+        if let Some(view) = root.buffer_views.get(view)
+            && let Some(slot) = needed.get_mut(view.buffer.value())
+        {
+            *slot = true;
+        }
+    };
+    for accessor in &root.accessors {
+        if let Some(view) = accessor.buffer_view {
+            mark(view.value());
+        }
+        if let Some(sparse) = &accessor.sparse {
+            mark(sparse.indices.buffer_view.value());
+            mark(sparse.values.buffer_view.value());
+        }
+    }
+    needed
+}
