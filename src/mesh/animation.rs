@@ -116,7 +116,12 @@ impl AnimationChannel {
         let width = self.width();
         let per_key = self.elements_per_key();
         let flat = self.values.flat();
-        if self.times.is_empty() || width == 0 || flat.len() < self.times.len() * per_key * width {
+        let needed = self
+            .times
+            .len()
+            .saturating_mul(per_key)
+            .saturating_mul(width);
+        if self.times.is_empty() || width == 0 || flat.len() < needed {
             return None;
         }
         // The value element of key k.

@@ -35,7 +35,7 @@ fn import_mesh(
     ctx: ErrorContext<'_>,
     report: &mut ImportReport,
 ) -> Result<Mesh, ImportError> {
-    let name = mesh.name.clone().unwrap_or_else(|| format!("mesh{index}"));
+    let name = non_empty(mesh.name.as_deref()).unwrap_or_else(|| format!("mesh{index}"));
     let mesh_place = format!("mesh {index} {name:?}");
     let mut primitives = Vec::with_capacity(mesh.primitives.len());
     for (p, primitive) in mesh.primitives.iter().enumerate() {
@@ -104,7 +104,11 @@ fn target_names(
         .and_then(|names| serde_json::from_value(names).ok());
     if let Some(names) = from_extras {
         if names.len() == target_count {
-            return names;
+            return names
+                .into_iter()
+                .enumerate()
+                .map(|(t, name)| non_empty(Some(&name)).unwrap_or_else(|| format!("target{t}")))
+                .collect();
         }
         report.warnings.push(format!(
             "{mesh_place}: extras.targetNames has {} names for {target_count} targets; ignored",
@@ -116,10 +120,17 @@ fn target_names(
             mesh.primitives
                 .iter()
                 .filter_map(|p| p.targets.as_ref()?.get(t)?.positions)
-                .find_map(|accessor| root.accessors.get(accessor.value())?.name.clone())
+                .find_map(|accessor| {
+                    non_empty(root.accessors.get(accessor.value())?.name.as_deref())
+                })
                 .unwrap_or_else(|| format!("target{t}"))
         })
         .collect()
+}
+
+/// `name` when it is present and not empty.
+fn non_empty(name: Option<&str>) -> Option<String> {
+    name.filter(|n| !n.is_empty()).map(str::to_owned)
 }
 
 fn import_primitive(

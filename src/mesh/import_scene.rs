@@ -248,11 +248,25 @@ pub(crate) fn instances(
                 }
             }
         }
+        let weights = node.weights.as_ref().map(|weights| {
+            let targets = mesh.target_names.len();
+            let mut weights = weights.clone();
+            if weights.len() != targets || weights.iter().any(|w| !w.is_finite()) {
+                report.warnings.push(format!(
+                    "{}: {} morph weights for {targets} targets (or non-finite ones); padded, cut or zeroed",
+                    node_place(root, node_index),
+                    weights.len()
+                ));
+                weights.resize(targets, 0.0);
+                weights.iter_mut().filter(|w| !w.is_finite()).for_each(|w| *w = 0.0);
+            }
+            weights
+        });
         instances.push(MeshInstance {
             node: node_index,
             mesh: mesh_index,
             skin: skin_index,
-            weights: node.weights.clone(),
+            weights,
         });
     }
     Ok(instances)

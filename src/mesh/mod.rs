@@ -154,6 +154,10 @@ pub struct SkinAttributes {
 }
 
 /// A node that shows a mesh, optionally skinned.
+///
+/// For a skinned instance glTF ignores the node's own transform: vertices skinned with
+/// [`Skin::joint_matrices`] already land in world space. An unskinned instance is placed by
+/// its node's world matrix.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MeshInstance {
     /// Index into [`MeshAsset::nodes`].
@@ -162,7 +166,8 @@ pub struct MeshInstance {
     pub mesh: usize,
     /// Index into [`MeshAsset::skins`], when the node is skinned.
     pub skin: Option<usize>,
-    /// The node's own morph weights, which override [`Mesh::default_weights`] when present.
+    /// The node's own morph weights, which override [`Mesh::default_weights`] when present
+    /// (one per target; the importer pads or cuts a mismatched list and warns).
     pub weights: Option<Vec<f32>>,
 }
 

@@ -31,13 +31,27 @@ impl Transform {
     }
 
     /// Splits an affine matrix into TRS. A matrix with shear cannot be represented exactly;
-    /// the result is then the closest TRS glam finds (see [`Transform::reproduces`]).
+    /// the result is then the closest TRS glam finds (see [`Transform::reproduces`]). A
+    /// singular matrix (some scale 0) keeps its translation and gets the identity rotation
+    /// and the lengths of its axes as scale.
     pub fn from_mat4(matrix: &Mat4) -> Self {
         let (scale, rotation, translation) = matrix.to_scale_rotation_translation();
+        let rotation = rotation.normalize();
+        if rotation.is_finite() && scale.is_finite() {
+            return Self {
+                translation,
+                rotation,
+                scale,
+            };
+        }
         Self {
-            translation,
-            rotation: rotation.normalize(),
-            scale,
+            translation: matrix.w_axis.truncate(),
+            rotation: Quat::IDENTITY,
+            scale: Vec3::new(
+                matrix.x_axis.truncate().length(),
+                matrix.y_axis.truncate().length(),
+                matrix.z_axis.truncate().length(),
+            ),
         }
     }
 
@@ -79,6 +93,20 @@ mod tests {
         let mut m = Mat4::IDENTITY;
         m.y_axis.x = 0.8;
         assert!(!Transform::from_mat4(&m).reproduces(&m, 1e-4));
+    }
+
+    #[test]
+    fn singular_matrix_stays_finite() {
+        let m = Mat4::from_scale_rotation_translation(
+            Vec3::new(0.0, 1.0, 1.0),
+            Quat::IDENTITY,
+            Vec3::new(1.0, 2.0, 3.0),
+        );
+        let t = Transform::from_mat4(&m);
+        assert!(t.rotation.is_finite() && t.scale.is_finite());
+        assert_eq!(t.translation, Vec3::new(1.0, 2.0, 3.0));
+        assert!(t.reproduces(&m, 1e-6));
+        assert!(Transform::from_mat4(&Mat4::ZERO).rotation.is_finite());
     }
 
     #[test]

@@ -334,3 +334,36 @@ fn broken_containers() {
         assert!(err.to_string().starts_with(LABEL), "{err}");
     }
 }
+
+#[test]
+fn matrix_nodes_names_and_node_weights() {
+    let mut doc = base();
+    // A morph target (moving vertex 2 by the position of vertex 1) with names in extras.
+    doc["meshes"][0]["name"] = json!("");
+    doc["meshes"][0]["primitives"][0]["targets"] = json!([{"POSITION": 0}, {"POSITION": 0}]);
+    doc["meshes"][0]["extras"] = json!({"targetNames": ["Smile", ""]});
+    doc["nodes"] = json!([{"mesh": 0, "weights": [0.25], "matrix":
+        [2, 0, 0, 0,  0, 2, 0, 0,  0, 0, 2, 0,  1, 2, 3, 1]}]);
+    let asset = import(&doc).unwrap();
+    let names: Vec<String> = asset.shapes().into_iter().map(|s| s.name).collect();
+    assert_eq!(names, ["mesh0/Smile", "mesh0/target1"]);
+    assert_eq!(asset.meshes[0].default_weights, [0.0, 0.0]);
+    assert_eq!(
+        asset.instances[0].weights.as_deref(),
+        Some(&[0.25, 0.0][..])
+    );
+    assert!(
+        asset
+            .report
+            .warnings
+            .iter()
+            .any(|w| w.contains("node 0") && w.contains("morph weights"))
+    );
+    let rest = asset.nodes[0].rest;
+    assert_eq!(rest.translation, glam::Vec3::new(1.0, 2.0, 3.0));
+    assert!(rest.scale.abs_diff_eq(glam::Vec3::splat(2.0), 1e-6));
+    // A sheared matrix is approximated, with a warning.
+    doc["nodes"][0]["matrix"] = json!([1, 0, 0, 0, 0.8, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
+    let asset = import(&doc).unwrap();
+    assert!(asset.report.warnings.iter().any(|w| w.contains("shear")));
+}
