@@ -137,10 +137,18 @@ fn parse_and_validate(
                 .first()
                 .map(|(path, _)| path.to_string())
                 .unwrap_or_default();
+            // The first error's path is the place; further ones (up to 5) keep theirs.
             let listed: Vec<String> = errors
                 .iter()
                 .take(5)
-                .map(|(path, error)| format!("{path}: {error}"))
+                .enumerate()
+                .map(|(i, (path, error))| {
+                    if i == 0 {
+                        error.to_string()
+                    } else {
+                        format!("{path}: {error}")
+                    }
+                })
                 .collect();
             let more = errors.len().saturating_sub(listed.len());
             let tail = if more > 0 {
