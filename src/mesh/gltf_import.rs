@@ -25,6 +25,16 @@ const HARMLESS_REQUIRED_EXTENSIONS: &[&str] = &[
 
 /// Imports a `.gltf` or `.glb` file. External buffers are read from the file's folder (and
 /// nowhere else).
+///
+/// What comes back is safe to index without checks: triangle indices are below the vertex
+/// count, every attribute and morph target has one entry per vertex, floats are finite,
+/// skin weights sum to 1, weighted joint slots are in range, and the node hierarchy is a
+/// forest. What had to be fixed to get there is in [`MeshAsset::report`].
+///
+/// Not supported (refused with an error): Draco and meshopt compression and other required
+/// extensions that change geometry, non-base64 `data:` URIs, URIs with a scheme or outside
+/// the model's folder. Ignored: materials beyond `baseColorFactor`, textures, cameras,
+/// TANGENT and its morph deltas, `TEXCOORD_n`, `COLOR_n`, `JOINTS_1`/`WEIGHTS_1`.
 pub fn import_gltf(path: &Path) -> Result<MeshAsset, ImportError> {
     let label = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|source| {

@@ -147,7 +147,10 @@ fn nonzero(deltas: &[Vec3]) -> usize {
 /// Per-vertex skinning influences (glTF `JOINTS_0` / `WEIGHTS_0`).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SkinAttributes {
-    /// Four joint slots per vertex, indexing [`Skin::joints`] of the instance's skin.
+    /// Four joint slots per vertex, indexing [`Skin::joints`] of the instance's skin. The
+    /// importer guarantees every slot with a nonzero weight is in range for each skin the
+    /// mesh is drawn with (else the import fails); out-of-range slots with weight 0 are set
+    /// to 0 and counted in [`ImportReport::clamped_joint_indices`].
     pub joints: Vec<[u16; 4]>,
     /// Four weights per vertex, each `>= 0`, summing to 1 (the importer normalizes).
     pub weights: Vec<[f32; 4]>,
