@@ -113,6 +113,7 @@ impl AffineFrame {
     }
 
     /// Whether the working space keeps the normalised axes (no rotation).
+    #[cfg(test)]
     pub fn is_axis_aligned(&self) -> bool {
         matches!(self.projection, Projection::Axes(_))
     }

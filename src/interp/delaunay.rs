@@ -684,8 +684,8 @@ mod tests {
     #[test]
     fn grids_are_triangulated_validly_and_fill_the_box() {
         for dim in 1..=4 {
-            let side = if dim <= 2 { 4 } else { 3 };
-            let total = (side as usize).pow(dim as u32);
+            let side: usize = if dim <= 2 { 4 } else { 3 };
+            let total = side.pow(dim as u32);
             let mut pts = Vec::new();
             for i in 0..total {
                 let mut r = i;

@@ -435,14 +435,6 @@ impl PoseSpace {
     pub fn sanity_check(&self) -> Result<(), String> {
         super::sanity::check(self.complex.as_ref(), self.n_samples)
     }
-
-    pub(crate) fn complex(&self) -> Option<&Complex> {
-        self.complex.as_ref()
-    }
-
-    pub(crate) fn frame(&self) -> &AffineFrame {
-        &self.frame
-    }
 }
 
 fn spread_landing(

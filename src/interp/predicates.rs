@@ -203,8 +203,8 @@ pub(crate) fn insphere_perturbed(
             continue;
         }
         // cofactor sign: (-1)^(j+k) * (-1)^k * o = (-1)^j * o; O_h(simplex) = (-1)^k * (+1).
-        let cofactor_positive = (o == Ordering::Greater) == (j % 2 == 0);
-        let simplex_h_positive = k % 2 == 0;
+        let cofactor_positive = (o == Ordering::Greater) == j.is_multiple_of(2);
+        let simplex_h_positive = k.is_multiple_of(2);
         return cofactor_positive == simplex_h_positive;
     }
     false
