@@ -3,3 +3,4 @@
 
 pub mod interp;
 pub mod mesh;
+pub mod rig;
