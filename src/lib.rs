@@ -1,6 +1,7 @@
 //! posespace: a pose-space editor for character riggers.
 #![forbid(unsafe_code)]
 
+pub mod cli;
 pub mod interp;
 pub mod mesh;
 pub mod rig;

@@ -2,7 +2,9 @@
 //! poses; the errors; and the extrapolation modes.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use posespace::interp::{BuildError, BuildOptions, Extrapolation, Location, Locator, PoseSpace, QueryError};
+use posespace::interp::{
+    BuildError, BuildOptions, Extrapolation, Location, Locator, PoseSpace, QueryError,
+};
 
 fn build(samples: &[Vec<f64>]) -> PoseSpace {
     let space = PoseSpace::build(samples, &BuildOptions::default()).unwrap();
@@ -18,15 +20,29 @@ fn close(a: f64, b: f64) -> bool {
 /// mirror image. The symmetric split must use all four corners and mirror exactly.
 #[test]
 fn a_square_of_poses_gives_mirror_symmetric_weights_from_all_four_corners() {
-    let square = vec![vec![-1.0, -1.0], vec![1.0, -1.0], vec![1.0, 1.0], vec![-1.0, 1.0]];
+    let square = vec![
+        vec![-1.0, -1.0],
+        vec![1.0, -1.0],
+        vec![1.0, 1.0],
+        vec![-1.0, 1.0],
+    ];
     let space = build(&square);
-    assert_eq!(space.cells(), vec![vec![0, 1, 2, 3]], "one co-spherical cell");
+    assert_eq!(
+        space.cells(),
+        vec![vec![0, 1, 2, 3]],
+        "one co-spherical cell"
+    );
     let w = space.weights(&[0.5, 0.4]);
     let m = space.weights(&[-0.5, 0.4]);
     assert_eq!(w.len(), 4, "all four corners are on");
     // Mirror x -> -x swaps corners 0 <-> 1 and 2 <-> 3.
     for (a, b) in [(0, 1), (1, 0), (2, 3), (3, 2)] {
-        assert!(close(w.get(a), m.get(b)), "corner {a} vs {b}: {} {}", w.get(a), m.get(b));
+        assert!(
+            close(w.get(a), m.get(b)),
+            "corner {a} vs {b}: {} {}",
+            w.get(a),
+            m.get(b)
+        );
     }
     // And the centre weighs all corners alike.
     let c = space.weights(&[0.0, 0.0]);
@@ -37,8 +53,18 @@ fn a_square_of_poses_gives_mirror_symmetric_weights_from_all_four_corners() {
 
 #[test]
 fn co_spherical_weights_do_not_depend_on_the_input_order() {
-    let square = vec![vec![-1.0, -1.0], vec![1.0, -1.0], vec![1.0, 1.0], vec![-1.0, 1.0]];
-    let permuted = vec![square[2].clone(), square[0].clone(), square[3].clone(), square[1].clone()];
+    let square = vec![
+        vec![-1.0, -1.0],
+        vec![1.0, -1.0],
+        vec![1.0, 1.0],
+        vec![-1.0, 1.0],
+    ];
+    let permuted = vec![
+        square[2].clone(),
+        square[0].clone(),
+        square[3].clone(),
+        square[1].clone(),
+    ];
     let (a, b) = (build(&square), build(&permuted));
     for q in [[0.5, 0.4], [-0.7, 0.1], [0.2, -0.9], [1.5, 0.3]] {
         let (wa, wb) = (a.weights(&q), b.weights(&q));
@@ -72,7 +98,10 @@ fn a_grid_of_poses_is_split_consistently_and_symmetrically() {
             for (i, g) in grid.iter().enumerate() {
                 let mut mg = [g[0], g[1], g[2]];
                 mg[axis] = -mg[axis];
-                assert!(close(w.get(i), mw.get(index(mg))), "axis {axis}, query {q:?}");
+                assert!(
+                    close(w.get(i), mw.get(index(mg))),
+                    "axis {axis}, query {q:?}"
+                );
             }
         }
         let total: f64 = w.entries().iter().map(|e| e.1).sum();
@@ -97,15 +126,26 @@ fn rest_plus_extremes_covers_a_cross_polytope() {
         let mut q = vec![0.0; d];
         q[0] = 45.0;
         let w = space.weights(&q);
-        assert!(close(w.get(0), 0.5) && close(w.get(2), 0.5), "halfway to +x");
+        assert!(
+            close(w.get(0), 0.5) && close(w.get(2), 0.5),
+            "halfway to +x"
+        );
     }
 }
 
 #[test]
 fn flat_sets_are_triangulated_in_their_subspace_and_queries_projected() {
     // Every pose has shoulder twist (the last DOF) at 0.
-    let samples = vec![vec![0.0, 0.0, 0.0], vec![90.0, 0.0, 0.0], vec![0.0, 90.0, 0.0], vec![90.0, 90.0, 0.0]];
-    let options = BuildOptions { ranges: Some(vec![(0.0, 90.0); 3]), ..BuildOptions::default() };
+    let samples = vec![
+        vec![0.0, 0.0, 0.0],
+        vec![90.0, 0.0, 0.0],
+        vec![0.0, 90.0, 0.0],
+        vec![90.0, 90.0, 0.0],
+    ];
+    let options = BuildOptions {
+        ranges: Some(vec![(0.0, 90.0); 3]),
+        ..BuildOptions::default()
+    };
     let space = PoseSpace::build(&samples, &options).unwrap();
     space.sanity_check().unwrap();
     assert_eq!(space.rank(), 2);
@@ -122,8 +162,16 @@ fn flat_sets_are_triangulated_in_their_subspace_and_queries_projected() {
         other => panic!("expected outside, got {other:?}"),
     }
     // A tilted plane (not axis aligned) too: x + y + z = 1 in a cube of side 1.
-    let tilted = vec![vec![1.0, 0.0, 0.0], vec![0.0, 1.0, 0.0], vec![0.0, 0.0, 1.0], vec![0.5, 0.5, 0.0]];
-    let unit = BuildOptions { ranges: Some(vec![(0.0, 1.0); 3]), ..BuildOptions::default() };
+    let tilted = vec![
+        vec![1.0, 0.0, 0.0],
+        vec![0.0, 1.0, 0.0],
+        vec![0.0, 0.0, 1.0],
+        vec![0.5, 0.5, 0.0],
+    ];
+    let unit = BuildOptions {
+        ranges: Some(vec![(0.0, 1.0); 3]),
+        ..BuildOptions::default()
+    };
     let space = PoseSpace::build(&tilted, &unit).unwrap();
     space.sanity_check().unwrap();
     assert_eq!(space.rank(), 2);
@@ -150,33 +198,86 @@ fn one_pose_takes_all_the_weight_and_two_poses_make_a_segment() {
 #[test]
 fn bad_input_is_an_error_not_a_panic() {
     let empty: Vec<Vec<f64>> = Vec::new();
-    assert_eq!(PoseSpace::build(&empty, &BuildOptions::default()).unwrap_err(), BuildError::NoSamples);
-    assert_eq!(PoseSpace::build(&[Vec::<f64>::new()], &BuildOptions::default()).unwrap_err(), BuildError::NoDimensions);
+    assert_eq!(
+        PoseSpace::build(&empty, &BuildOptions::default()).unwrap_err(),
+        BuildError::NoSamples
+    );
+    assert_eq!(
+        PoseSpace::build(&[Vec::<f64>::new()], &BuildOptions::default()).unwrap_err(),
+        BuildError::NoDimensions
+    );
     let ragged = vec![vec![0.0, 1.0], vec![1.0]];
     assert!(matches!(
         PoseSpace::build(&ragged, &BuildOptions::default()),
-        Err(BuildError::RaggedSample { sample: 1, expected: 2, found: 1 })
+        Err(BuildError::RaggedSample {
+            sample: 1,
+            expected: 2,
+            found: 1
+        })
     ));
     let nan = vec![vec![0.0, 1.0], vec![f64::NAN, 2.0]];
-    assert!(matches!(PoseSpace::build(&nan, &BuildOptions::default()), Err(BuildError::NonFinite { sample: 1, dof: 0, .. })));
+    assert!(matches!(
+        PoseSpace::build(&nan, &BuildOptions::default()),
+        Err(BuildError::NonFinite {
+            sample: 1,
+            dof: 0,
+            ..
+        })
+    ));
     let inf = vec![vec![0.0, f64::INFINITY]];
-    assert!(matches!(PoseSpace::build(&inf, &BuildOptions::default()), Err(BuildError::NonFinite { sample: 0, dof: 1, .. })));
-    let dup = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![0.0, 1.0], vec![1.0, 1e-12]];
+    assert!(matches!(
+        PoseSpace::build(&inf, &BuildOptions::default()),
+        Err(BuildError::NonFinite {
+            sample: 0,
+            dof: 1,
+            ..
+        })
+    ));
+    let dup = vec![
+        vec![0.0, 0.0],
+        vec![1.0, 0.0],
+        vec![0.0, 1.0],
+        vec![1.0, 1e-12],
+    ];
     assert_eq!(
         PoseSpace::build(&dup, &BuildOptions::default()).unwrap_err(),
-        BuildError::DuplicatePoses { first: 1, second: 3 }
+        BuildError::DuplicatePoses {
+            first: 1,
+            second: 3
+        }
     );
     let nine = vec![vec![0.0; 9]];
-    assert!(matches!(PoseSpace::build(&nine, &BuildOptions::default()), Err(BuildError::TooManyDimensions { .. })));
-    let bad_range = BuildOptions { ranges: Some(vec![(0.0, 1.0), (2.0, 2.0)]), ..BuildOptions::default() };
-    assert!(matches!(PoseSpace::build(&[vec![0.0, 0.0]], &bad_range), Err(BuildError::BadRange { dof: 1, .. })));
-    let fade = BuildOptions { extrapolation: Extrapolation::Fade { radius: 0.5 }, ..BuildOptions::default() };
-    assert!(matches!(PoseSpace::build(&[vec![0.0, 0.0]], &fade), Err(BuildError::MissingRest { .. })));
+    assert!(matches!(
+        PoseSpace::build(&nine, &BuildOptions::default()),
+        Err(BuildError::TooManyDimensions { .. })
+    ));
+    let bad_range = BuildOptions {
+        ranges: Some(vec![(0.0, 1.0), (2.0, 2.0)]),
+        ..BuildOptions::default()
+    };
+    assert!(matches!(
+        PoseSpace::build(&[vec![0.0, 0.0]], &bad_range),
+        Err(BuildError::BadRange { dof: 1, .. })
+    ));
+    let fade = BuildOptions {
+        extrapolation: Extrapolation::Fade { radius: 0.5 },
+        ..BuildOptions::default()
+    };
+    assert!(matches!(
+        PoseSpace::build(&[vec![0.0, 0.0]], &fade),
+        Err(BuildError::MissingRest { .. })
+    ));
     // Queries.
     let space = build(&[vec![0.0, 0.0], vec![1.0, 0.0], vec![0.0, 1.0]]);
     let mut locator = Locator::default();
-    assert!(matches!(space.evaluate(&[0.1], &mut locator), Err(QueryError::WrongLength { .. })));
-    assert!(matches!(space.evaluate(&[0.1, f64::NAN], &mut locator), Err(QueryError::NonFinite { dof: 1, .. })));
+    assert!(matches!(
+        space.evaluate(&[0.1], &mut locator),
+        Err(QueryError::WrongLength { .. })
+    ));
+    assert!(matches!(
+        space.evaluate(&[0.1, f64::NAN], &mut locator),
+        Err(QueryError::NonFinite { dof: 1, .. })
+    ));
     assert!(space.weights(&[f64::NAN, 0.0]).is_empty());
 }
 
@@ -193,7 +294,12 @@ fn clamp_keeps_the_nearest_hull_point_weights() {
 
 #[test]
 fn fade_blends_to_rest_with_distance() {
-    let samples = vec![vec![0.0, 0.0], vec![90.0, 0.0], vec![0.0, 90.0], vec![90.0, 90.0]];
+    let samples = vec![
+        vec![0.0, 0.0],
+        vec![90.0, 0.0],
+        vec![0.0, 90.0],
+        vec![90.0, 90.0],
+    ];
     let options = BuildOptions {
         ranges: Some(vec![(0.0, 90.0); 2]),
         extrapolation: Extrapolation::Fade { radius: 0.5 },
@@ -212,17 +318,37 @@ fn fade_blends_to_rest_with_distance() {
 #[test]
 fn radial_follows_the_direction_from_rest() {
     // Rest in the middle of a square of extremes (a ball joint sampled around its rest).
-    let samples = vec![vec![0.0, 0.0], vec![-1.0, -1.0], vec![1.0, -1.0], vec![1.0, 1.0], vec![-1.0, 1.0]];
-    let options = BuildOptions { extrapolation: Extrapolation::Radial, rest: Some(0), ..BuildOptions::default() };
+    let samples = vec![
+        vec![0.0, 0.0],
+        vec![-1.0, -1.0],
+        vec![1.0, -1.0],
+        vec![1.0, 1.0],
+        vec![-1.0, 1.0],
+    ];
+    let options = BuildOptions {
+        extrapolation: Extrapolation::Radial,
+        rest: Some(0),
+        ..BuildOptions::default()
+    };
     let space = PoseSpace::build(&samples, &options).unwrap();
     // (4, 2) leaves the square at (1, 0.5) along the ray from rest; clamp would pick (1, 1).
     let radial = space.weights(&[4.0, 2.0]);
-    assert!(close(radial.get(2), 0.25) && close(radial.get(3), 0.75), "{radial:?}");
+    assert!(
+        close(radial.get(2), 0.25) && close(radial.get(3), 0.75),
+        "{radial:?}"
+    );
     let clamp = PoseSpace::build(&samples, &BuildOptions::default()).unwrap();
     assert!(close(clamp.weights(&[4.0, 2.0]).get(3), 1.0));
     // Rest on the hull cannot be radial.
-    let corner = BuildOptions { extrapolation: Extrapolation::Radial, rest: Some(1), ..BuildOptions::default() };
-    assert_eq!(PoseSpace::build(&samples, &corner).unwrap_err(), BuildError::RestOnHull);
+    let corner = BuildOptions {
+        extrapolation: Extrapolation::Radial,
+        rest: Some(1),
+        ..BuildOptions::default()
+    };
+    assert_eq!(
+        PoseSpace::build(&samples, &corner).unwrap_err(),
+        BuildError::RestOnHull
+    );
 }
 
 #[test]
@@ -232,7 +358,9 @@ fn a_dragged_pose_walks_from_where_it_was() {
     for _ in 0..60 {
         let mut p = Vec::new();
         for _ in 0..4 {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             p.push(((s >> 11) as f64 / (1u64 << 53) as f64) * 180.0 - 90.0);
         }
         samples.push(p);
@@ -241,7 +369,12 @@ fn a_dragged_pose_walks_from_where_it_was() {
     let mut locator = Locator::default();
     for i in 0..500 {
         let t = i as f64 / 500.0;
-        let q = [60.0 * (6.0 * t).sin(), 50.0 * (4.0 * t).cos(), 40.0 * t - 20.0, 10.0 * (9.0 * t).sin()];
+        let q = [
+            60.0 * (6.0 * t).sin(),
+            50.0 * (4.0 * t).cos(),
+            40.0 * t - 20.0,
+            10.0 * (9.0 * t).sin(),
+        ];
         let dragged = space.evaluate(&q, &mut locator).unwrap().weights;
         let fresh = space.weights(&q);
         for j in 0..samples.len() {

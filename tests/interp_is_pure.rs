@@ -5,8 +5,24 @@
 use std::path::Path;
 
 const FORBIDDEN: &[&str] = &[
-    "egui", "eframe", "wgpu", "gltf", "rfd", "image::", "std::fs", "std::io", "std::net", "std::process",
-    "std::env", "File::", "crate::mesh", "crate::gpu", "crate::ui", "crate::rig", "crate::cli", "println!",
+    "egui",
+    "eframe",
+    "wgpu",
+    "gltf",
+    "rfd",
+    "image::",
+    "std::fs",
+    "std::io",
+    "std::net",
+    "std::process",
+    "std::env",
+    "File::",
+    "crate::mesh",
+    "crate::gpu",
+    "crate::ui",
+    "crate::rig",
+    "crate::cli",
+    "println!",
     "eprintln!",
 ];
 
@@ -34,10 +50,19 @@ fn interp_imports_nothing_impure() {
             let code = line.split("//").next().unwrap_or("");
             for word in FORBIDDEN {
                 if code.contains(word) {
-                    violations.push(format!("{}:{}: {}", file.display(), number + 1, line.trim()));
+                    violations.push(format!(
+                        "{}:{}: {}",
+                        file.display(),
+                        number + 1,
+                        line.trim()
+                    ));
                 }
             }
         }
     }
-    assert!(violations.is_empty(), "impure code in src/interp:\n{}", violations.join("\n"));
+    assert!(
+        violations.is_empty(),
+        "impure code in src/interp:\n{}",
+        violations.join("\n")
+    );
 }

@@ -33,7 +33,10 @@ fn fixtures() -> Vec<(String, Fixture)> {
 }
 
 fn unit_box(d: usize) -> BuildOptions {
-    BuildOptions { ranges: Some(vec![(0.0, 1.0); d]), ..BuildOptions::default() }
+    BuildOptions {
+        ranges: Some(vec![(0.0, 1.0); d]),
+        ..BuildOptions::default()
+    }
 }
 
 #[test]
@@ -41,7 +44,11 @@ fn simplices_equal_scipy() {
     for (name, f) in fixtures() {
         let space = PoseSpace::build(&f.points, &unit_box(f.d)).unwrap();
         space.sanity_check().unwrap();
-        assert_eq!(space.num_virtual_vertices(), 0, "{name}: general position has no co-spherical cell");
+        assert_eq!(
+            space.num_virtual_vertices(),
+            0,
+            "{name}: general position has no co-spherical cell"
+        );
         let mut ours: Vec<Vec<usize>> = (0..space.num_simplices())
             .map(|s| {
                 let mut v = space.simplex(s).vertices;
@@ -69,6 +76,9 @@ fn weights_equal_scipy_barycentric_coordinates() {
                 worst = worst.max((a - b).abs());
             }
         }
-        assert!(worst <= 1e-9, "{name}: weights differ from scipy's by {worst:e}");
+        assert!(
+            worst <= 1e-9,
+            "{name}: weights differ from scipy's by {worst:e}"
+        );
     }
 }

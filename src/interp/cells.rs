@@ -348,6 +348,7 @@ impl Splitter<'_> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
     use crate::interp::delaunay::{lexicographic_priority, triangulate};

@@ -567,6 +567,7 @@ impl<'a> Builder<'a> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
     use crate::interp::predicates::insphere_exact;

@@ -186,6 +186,7 @@ fn bareiss_big(mut m: Vec<BigInt>, n: usize) -> Sign {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
 

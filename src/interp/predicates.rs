@@ -211,6 +211,7 @@ pub(crate) fn insphere_perturbed(
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
 

@@ -407,6 +407,7 @@ fn base_color(
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::normalize_weights;
 

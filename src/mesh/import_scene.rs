@@ -321,6 +321,7 @@ fn check_joints(
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::find_cycle;
 

@@ -27,6 +27,7 @@ pub(crate) fn fan_to_list(fan: &[u32]) -> Vec<u32> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
 
