@@ -34,10 +34,17 @@ pub(crate) struct Subdivision {
 
 /// Merges co-spherical simplices of `tri` into cells and splits the non-simplicial ones symmetrically.
 /// `points` holds the `tri.dim` coordinates of each sample.
-pub(crate) fn symmetric_subdivision(tri: &Triangulation, points: &[f64]) -> Subdivision {
+///
+/// `affine` holds the barycentric maps of `tri` (see [`super::complex::affine_maps`]); their inverses give
+/// the circumspheres that screen out most non-co-spherical neighbours cheaply.
+pub(crate) fn symmetric_subdivision(
+    tri: &Triangulation,
+    points: &[f64],
+    affine: &[f64],
+) -> Subdivision {
     let k = tri.dim;
     let n_samples = (points.len() / k) as u32;
-    let groups = cospherical_groups(tri, points);
+    let groups = cospherical_groups(tri, points, affine);
     let mut splitter = Splitter {
         dim: k,
         points,
@@ -79,8 +86,46 @@ pub(crate) fn symmetric_subdivision(tri: &Triangulation, points: &[f64]) -> Subd
     out
 }
 
+/// Circumspheres of the simplices from their barycentric maps: `k` center coordinates and the squared
+/// radius per simplex (stride `k + 1`), with a flag per simplex for maps too ill-conditioned to trust.
+fn circumspheres(tri: &Triangulation, points: &[f64], affine: &[f64]) -> (Vec<f64>, Vec<bool>) {
+    let k = tri.dim;
+    let stride = k + k * k;
+    let mut spheres = Vec::with_capacity(tri.len() * (k + 1));
+    let mut trusted = Vec::with_capacity(tri.len());
+    let mut r = [0.0f64; MAX_ORDER];
+    for s in 0..tri.len() {
+        let block = &affine[s * stride..(s + 1) * stride];
+        let (origin, inv) = block.split_at(k);
+        let v = tri.simplex(s);
+        // 2 E^T x = r with r_j = |v_j - v_0|^2, so x = E^-T r / 2.
+        let mut edge_max = 0.0f64;
+        for j in 1..=k {
+            let p = &points[v[j] as usize * k..(v[j] as usize + 1) * k];
+            let mut norm2 = 0.0;
+            for c in 0..k {
+                let e = p[c] - origin[c];
+                norm2 += e * e;
+                edge_max = edge_max.max(e.abs());
+            }
+            r[j - 1] = norm2;
+        }
+        let mut r2 = 0.0;
+        for c in 0..k {
+            let x: f64 = (0..k).map(|j| inv[j * k + c] * r[j]).sum::<f64>() * 0.5;
+            spheres.push(origin[c] + x);
+            r2 += x * x;
+        }
+        spheres.push(r2);
+        let inv_max = inv.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let condition = edge_max * inv_max * k as f64;
+        trusted.push(condition.is_finite() && condition < 1e6 && r2 > 0.0);
+    }
+    (spheres, trusted)
+}
+
 /// Groups the simplices of `tri` into Delaunay cells: neighbours whose vertices are co-spherical.
-fn cospherical_groups(tri: &Triangulation, points: &[f64]) -> Vec<Vec<u32>> {
+fn cospherical_groups(tri: &Triangulation, points: &[f64], affine: &[f64]) -> Vec<Vec<u32>> {
     let k = tri.dim;
     let mut parent: Vec<u32> = (0..tri.len() as u32).collect();
     fn find(parent: &mut [u32], mut x: u32) -> u32 {
@@ -91,24 +136,36 @@ fn cospherical_groups(tri: &Triangulation, points: &[f64]) -> Vec<Vec<u32>> {
         x
     }
     let p = |v: u32| &points[v as usize * k..(v as usize + 1) * k];
+    let (spheres, trusted) = circumspheres(tri, points, affine);
+    let mut refs: [&[f64]; MAX_ORDER] = [&[]; MAX_ORDER];
     for s in 0..tri.len() {
-        for (i, &t) in tri.neighbors_of(s).iter().enumerate() {
+        for &t in tri.neighbors_of(s) {
             if t == NONE || (t as usize) < s {
                 continue;
             }
-            let shared: Vec<u32> = tri
-                .simplex(s)
+            let simplex = tri.simplex(s);
+            let Some(back) = tri
+                .neighbors_of(t as usize)
                 .iter()
-                .enumerate()
-                .filter(|&(j, _)| j != i)
-                .map(|(_, &v)| v)
-                .collect();
-            let Some(&opposite) = tri.simplex(t as usize).iter().find(|v| !shared.contains(v))
+                .position(|&x| x == s as u32)
             else {
                 continue;
             };
-            let refs: Vec<&[f64]> = tri.simplex(s).iter().map(|&v| p(v)).collect();
-            if relative_lifted_det(&refs, p(opposite)) <= COSPHERICAL_TOLERANCE {
+            let opposite = tri.simplex(t as usize)[back];
+            // Cheap screen: clearly off the circumsphere of a well-shaped simplex.
+            if trusted[s] {
+                let sphere = &spheres[s * (k + 1)..(s + 1) * (k + 1)];
+                let q = p(opposite);
+                let d2: f64 = (0..k).map(|c| (q[c] - sphere[c]).powi(2)).sum();
+                let r2 = sphere[k];
+                if (d2 - r2).abs() > 1e-6 * r2 {
+                    continue;
+                }
+            }
+            for (j, &v) in simplex.iter().enumerate() {
+                refs[j] = p(v);
+            }
+            if relative_lifted_det(&refs[..=k], p(opposite)) <= COSPHERICAL_TOLERANCE {
                 let a = find(&mut parent, s as u32);
                 let b = find(&mut parent, t);
                 if a != b {
@@ -117,20 +174,17 @@ fn cospherical_groups(tri: &Triangulation, points: &[f64]) -> Vec<Vec<u32>> {
             }
         }
     }
-    let mut by_root: FxHashMap<u32, Vec<u32>> = FxHashMap::default();
-    let mut order = Vec::new();
+    let mut groups: Vec<Vec<u32>> = Vec::new();
+    let mut slot = vec![NONE; tri.len()];
     for s in 0..tri.len() as u32 {
-        let r = find(&mut parent, s);
-        let entry = by_root.entry(r).or_default();
-        if entry.is_empty() {
-            order.push(r);
+        let r = find(&mut parent, s) as usize;
+        if slot[r] == NONE {
+            slot[r] = groups.len() as u32;
+            groups.push(Vec::new());
         }
-        entry.push(s);
+        groups[slot[r] as usize].push(s);
     }
-    order
-        .into_iter()
-        .filter_map(|r| by_root.remove(&r))
-        .collect()
+    groups
 }
 
 /// `|det [y_i - q, |y_i - q|^2]| / prod_i |row_i|`: zero exactly when `q` is on the circumsphere.
@@ -356,7 +410,8 @@ mod tests {
     fn subdivide(points: &[f64], dim: usize) -> Subdivision {
         let pr = lexicographic_priority(points, dim);
         let tri = triangulate(points, dim, &pr).unwrap_or_else(|e| panic!("{e:?}"));
-        symmetric_subdivision(&tri, points)
+        let affine = crate::interp::complex::affine_maps(points, dim, &tri.simplices);
+        symmetric_subdivision(&tri, points, &affine)
     }
 
     #[test]

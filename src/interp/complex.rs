@@ -63,7 +63,14 @@ struct Inconsistent;
 impl Complex {
     /// Builds the query structure from the symmetric subdivision, or from the plain triangulation if the
     /// subdivision is not a valid complex (possible only for nearly, not exactly, co-spherical input).
-    pub fn new(points: &[f64], dim: usize, tri: &Triangulation, sub: Subdivision) -> Self {
+    /// `tri_affine` holds the barycentric maps of `tri`'s simplices ([`affine_maps`]).
+    pub fn new(
+        points: &[f64],
+        dim: usize,
+        tri: &Triangulation,
+        tri_affine: Vec<f64>,
+        sub: Subdivision,
+    ) -> Self {
         let n_samples = points.len() / dim;
         if sub.virtual_members.is_empty() {
             // No co-spherical cell: the triangulation is already the answer, adjacency included.
@@ -82,6 +89,7 @@ impl Complex {
                 (0..tri.len() as u32).collect(),
                 cells.collect(),
                 true,
+                Some(tri_affine),
             );
         }
         let mut coords = points.to_vec();
@@ -107,6 +115,7 @@ impl Complex {
                     sub.cell_of_simplex,
                     sub.cells,
                     true,
+                    None,
                 )
             }
             _ => {
@@ -125,6 +134,7 @@ impl Complex {
                     (0..tri.len() as u32).collect(),
                     cells.collect(),
                     false,
+                    Some(tri_affine),
                 )
             }
         }
@@ -141,23 +151,11 @@ impl Complex {
         cell_of_simplex: Vec<u32>,
         cells: Vec<Vec<u32>>,
         symmetric: bool,
+        affine: Option<Vec<f64>>,
     ) -> Self {
         let w = dim + 1;
         let count = simplices.len() / w;
-        let mut affine = Vec::with_capacity(count * (dim + dim * dim));
-        for s in 0..count {
-            let v = &simplices[s * w..(s + 1) * w];
-            let origin = &coords[v[0] as usize * dim..(v[0] as usize + 1) * dim];
-            affine.extend_from_slice(origin);
-            // Edge matrix E with columns v_j - v_0; store E^-1 row-major.
-            let mut e = vec![0.0; dim * dim];
-            for j in 1..=dim {
-                for c in 0..dim {
-                    e[c * dim + (j - 1)] = coords[v[j] as usize * dim + c] - origin[c];
-                }
-            }
-            affine.extend_from_slice(&invert(&e, dim));
-        }
+        let affine = affine.unwrap_or_else(|| affine_maps(&coords, dim, &simplices));
         let mut sample_simplex = vec![NONE; n_samples];
         for s in 0..count {
             for &v in &simplices[s * w..(s + 1) * w] {
@@ -333,48 +331,77 @@ impl Complex {
     }
 }
 
-/// Inverse of a `dim × dim` matrix by Gauss–Jordan elimination with partial pivoting; a singular matrix
-/// yields zeros (its simplex then never reports containing a point).
-fn invert(m: &[f64], dim: usize) -> Vec<f64> {
-    let w = 2 * dim;
-    let mut a = vec![0.0; dim * w];
-    for r in 0..dim {
-        a[r * w..r * w + dim].copy_from_slice(&m[r * dim..(r + 1) * dim]);
-        a[r * w + dim + r] = 1.0;
+/// Per simplex: its first vertex (`dim` values) and the row-major inverse of its edge matrix (columns
+/// `v_j - v_0`), so that barycentric coordinate `j >= 1` of `z` is row `j - 1` times `z - v_0`.
+pub(crate) fn affine_maps(coords: &[f64], dim: usize, simplices: &[u32]) -> Vec<f64> {
+    match dim {
+        1 => affine_maps_k::<1>(coords, simplices),
+        2 => affine_maps_k::<2>(coords, simplices),
+        3 => affine_maps_k::<3>(coords, simplices),
+        4 => affine_maps_k::<4>(coords, simplices),
+        5 => affine_maps_k::<5>(coords, simplices),
+        6 => affine_maps_k::<6>(coords, simplices),
+        7 => affine_maps_k::<7>(coords, simplices),
+        _ => affine_maps_k::<8>(coords, simplices),
     }
-    for c in 0..dim {
+}
+
+fn affine_maps_k<const K: usize>(coords: &[f64], simplices: &[u32]) -> Vec<f64> {
+    let count = simplices.len() / (K + 1);
+    let mut affine = Vec::with_capacity(count * (K + K * K));
+    for v in simplices.chunks_exact(K + 1) {
+        let origin = &coords[v[0] as usize * K..(v[0] as usize + 1) * K];
+        affine.extend_from_slice(origin);
+        let mut e = [[0.0f64; K]; K];
+        for j in 1..=K {
+            let p = &coords[v[j] as usize * K..(v[j] as usize + 1) * K];
+            for c in 0..K {
+                e[c][j - 1] = p[c] - origin[c];
+            }
+        }
+        for row in invert(e) {
+            affine.extend_from_slice(&row);
+        }
+    }
+    affine
+}
+
+/// Inverse of a `K × K` matrix by Gauss–Jordan elimination with partial pivoting; a singular matrix
+/// yields zeros (its simplex then never reports containing a point).
+fn invert<const K: usize>(mut a: [[f64; K]; K]) -> [[f64; K]; K] {
+    let mut inv = [[0.0f64; K]; K];
+    for (r, row) in inv.iter_mut().enumerate() {
+        row[r] = 1.0;
+    }
+    for c in 0..K {
         let mut p = c;
-        for r in c + 1..dim {
-            if a[r * w + c].abs() > a[p * w + c].abs() {
+        for r in c + 1..K {
+            if a[r][c].abs() > a[p][c].abs() {
                 p = r;
             }
         }
-        if a[p * w + c] == 0.0 {
-            return vec![0.0; dim * dim];
+        if a[p][c] == 0.0 {
+            return [[0.0; K]; K];
         }
-        if p != c {
-            for j in 0..w {
-                a.swap(c * w + j, p * w + j);
-            }
+        a.swap(c, p);
+        inv.swap(c, p);
+        let pivot = a[c][c];
+        for j in 0..K {
+            a[c][j] /= pivot;
+            inv[c][j] /= pivot;
         }
-        let pivot = a[c * w + c];
-        for j in 0..w {
-            a[c * w + j] /= pivot;
-        }
-        for r in 0..dim {
+        let (pivot_a, pivot_inv) = (a[c], inv[c]);
+        for r in 0..K {
             if r != c {
-                let f = a[r * w + c];
+                let f = a[r][c];
                 if f != 0.0 {
-                    for j in 0..w {
-                        a[r * w + j] -= f * a[c * w + j];
+                    for j in 0..K {
+                        a[r][j] -= f * pivot_a[j];
+                        inv[r][j] -= f * pivot_inv[j];
                     }
                 }
             }
         }
-    }
-    let mut inv = Vec::with_capacity(dim * dim);
-    for r in 0..dim {
-        inv.extend_from_slice(&a[r * w + dim..(r + 1) * w]);
     }
     inv
 }

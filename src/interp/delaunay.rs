@@ -8,8 +8,7 @@
 //! co-spherical points come out split arbitrarily and are merged again by [`super::cells`].
 
 use super::exact::Sign;
-use super::predicates::{MAX_ORDER, insphere_perturbed, orient};
-use rustc_hash::FxHashMap;
+use super::predicates::{insphere_perturbed, orient};
 use std::cmp::Ordering;
 
 /// Marks the infinite vertex in a cell, and a missing neighbour in the output.
@@ -60,21 +59,19 @@ pub(crate) fn triangulate(
     dim: usize,
     priority: &[u32],
 ) -> Result<Triangulation, TriangulationError> {
-    let n = points.len() / dim;
     let initial = initial_simplex(points, dim).ok_or(TriangulationError::Flat)?;
-    let mut builder = Builder::new(points, dim, priority);
-    builder.start(&initial)?;
-    let mut in_initial = vec![false; n];
-    for &v in &initial {
-        in_initial[v as usize] = true;
+    let order = brio_order(points, dim);
+    match dim {
+        1 => Builder::<2>::new(points, priority).run(&initial, &order),
+        2 => Builder::<3>::new(points, priority).run(&initial, &order),
+        3 => Builder::<4>::new(points, priority).run(&initial, &order),
+        4 => Builder::<5>::new(points, priority).run(&initial, &order),
+        5 => Builder::<6>::new(points, priority).run(&initial, &order),
+        6 => Builder::<7>::new(points, priority).run(&initial, &order),
+        7 => Builder::<8>::new(points, priority).run(&initial, &order),
+        8 => Builder::<9>::new(points, priority).run(&initial, &order),
+        _ => Err(TriangulationError::Internal("dimension out of range")),
     }
-    let order = morton_order(points, dim);
-    for v in order {
-        if !in_initial[v as usize] {
-            builder.insert(v)?;
-        }
-    }
-    Ok(builder.finish())
 }
 
 /// Rank of each point in lexicographic order of its coordinates: an order-independent tie-break.
@@ -141,6 +138,44 @@ fn initial_simplex(points: &[f64], dim: usize) -> Option<Vec<u32>> {
     }
 }
 
+/// Biased randomised insertion order (Amenta, Choi, Rote): rounds of doubling size drawn at random, each
+/// sorted along a Z-order curve, so that walks between insertions are short and the work stays that of
+/// a random order. The shuffle is seeded: the same input always gives the same order.
+fn brio_order(points: &[f64], dim: usize) -> Vec<u32> {
+    let n = points.len() / dim;
+    let mut order: Vec<u32> = (0..n as u32).collect();
+    let mut state = 0x2545_F491_4F6C_DD1Du64;
+    for i in (1..n).rev() {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        order.swap(i, (state % (i as u64 + 1)) as usize);
+    }
+    let mut rounds: Vec<Vec<u32>> = Vec::new();
+    let mut end = n;
+    while end > 0 {
+        let start = end / 2;
+        let round = &order[start..end];
+        let coords: Vec<f64> = round
+            .iter()
+            .flat_map(|&v| {
+                points[v as usize * dim..(v as usize + 1) * dim]
+                    .iter()
+                    .copied()
+            })
+            .collect();
+        rounds.push(
+            morton_order(&coords, dim)
+                .iter()
+                .map(|&i| round[i as usize])
+                .collect(),
+        );
+        end = start;
+    }
+    rounds.reverse();
+    rounds.concat()
+}
+
 /// Indices of the points sorted along a Z-order (Morton) curve, for short walks between insertions.
 fn morton_order(points: &[f64], dim: usize) -> Vec<u32> {
     let n = points.len() / dim;
@@ -180,16 +215,39 @@ fn morton_order(points: &[f64], dim: usize) -> Vec<u32> {
     keyed.into_iter().map(|(_, i)| i).collect()
 }
 
-/// A ridge (a facet minus one vertex), sorted, padded with `NONE - 1`.
-type RidgeKey = [u32; MAX_ORDER - 1];
+/// One cell: `W = dim + 1` vertices ([`NONE`] is the infinite vertex) and the neighbour across the
+/// facet opposite each.
+#[derive(Clone, Copy)]
+struct Cell<const W: usize> {
+    verts: [u32; W],
+    nbrs: [u32; W],
+}
 
-struct Builder<'a> {
+impl<const W: usize> Cell<W> {
+    fn infinite_slot(&self) -> Option<usize> {
+        self.verts.iter().position(|&v| v == NONE)
+    }
+
+    fn slot_of(&self, v: u32) -> Result<usize, TriangulationError> {
+        self.verts
+            .iter()
+            .position(|&x| x == v)
+            .ok_or(TriangulationError::Internal("vertex not in its cell"))
+    }
+
+    fn slot_towards(&self, n: u32) -> Result<usize, TriangulationError> {
+        self.nbrs
+            .iter()
+            .position(|&x| x == n)
+            .ok_or(TriangulationError::Internal("neighbour without back link"))
+    }
+}
+
+/// The triangulation under construction, for cells of width `W = dim + 1`.
+struct Builder<'a, const W: usize> {
     points: &'a [f64],
-    dim: usize,
     priority: &'a [u32],
-    /// `dim + 1` vertices per cell; [`NONE`] is the infinite vertex.
-    verts: Vec<u32>,
-    nbrs: Vec<u32>,
+    cells: Vec<Cell<W>>,
     alive: Vec<bool>,
     mark: Vec<u32>,
     free: Vec<u32>,
@@ -201,101 +259,99 @@ struct Builder<'a> {
     stack: Vec<u32>,
     conflicts: Vec<u32>,
     boundary: Vec<(u32, u32)>,
-    ridges: FxHashMap<RidgeKey, (u32, u32)>,
+    /// During an insertion: the new cell built on each boundary facet `(cell, slot)` of the cavity.
+    new_at: Vec<[u32; W]>,
+    created: Vec<(u32, u32, u32)>,
 }
 
-impl<'a> Builder<'a> {
-    fn new(points: &'a [f64], dim: usize, priority: &'a [u32]) -> Self {
+impl<'a, const W: usize> Builder<'a, W> {
+    const DIM: usize = W - 1;
+
+    fn new(points: &'a [f64], priority: &'a [u32]) -> Self {
         Self {
             points,
-            dim,
             priority,
-            verts: Vec::new(),
-            nbrs: Vec::new(),
+            cells: Vec::new(),
             alive: Vec::new(),
             mark: Vec::new(),
             free: Vec::new(),
             epoch: 0,
-            inner: vec![0.0; dim],
+            inner: vec![0.0; W - 1],
             last: 0,
             rng: 0x9E37_79B9_7F4A_7C15,
             stack: Vec::new(),
             conflicts: Vec::new(),
             boundary: Vec::new(),
-            ridges: FxHashMap::default(),
+            new_at: Vec::new(),
+            created: Vec::new(),
         }
     }
 
+    fn run(mut self, initial: &[u32], order: &[u32]) -> Result<Triangulation, TriangulationError> {
+        self.start(initial)?;
+        let n = self.points.len() / Self::DIM;
+        let mut in_initial = vec![false; n];
+        for &v in initial {
+            in_initial[v as usize] = true;
+        }
+        for &v in order {
+            if !in_initial[v as usize] {
+                self.insert(v)?;
+            }
+        }
+        Ok(self.finish())
+    }
+
+    #[inline]
     fn point(&self, v: u32) -> &'a [f64] {
-        let d = self.dim;
+        let d = Self::DIM;
         &self.points[v as usize * d..(v as usize + 1) * d]
     }
 
-    fn cell(&self, c: u32) -> &[u32] {
-        let w = self.dim + 1;
-        &self.verts[c as usize * w..(c as usize + 1) * w]
-    }
-
-    fn neighbor(&self, c: u32, i: usize) -> u32 {
-        self.nbrs[c as usize * (self.dim + 1) + i]
-    }
-
-    fn set_neighbor(&mut self, c: u32, i: usize, n: u32) {
-        self.nbrs[c as usize * (self.dim + 1) + i] = n;
-    }
-
-    fn infinite_slot(&self, c: u32) -> Option<usize> {
-        self.cell(c).iter().position(|&v| v == NONE)
-    }
-
-    fn alloc(&mut self, verts: &[u32]) -> u32 {
-        let w = self.dim + 1;
+    fn alloc(&mut self, verts: [u32; W]) -> u32 {
+        let cell = Cell {
+            verts,
+            nbrs: [NONE; W],
+        };
         if let Some(c) = self.free.pop() {
-            let at = c as usize * w;
-            self.verts[at..at + w].copy_from_slice(verts);
-            self.nbrs[at..at + w].fill(NONE);
+            self.cells[c as usize] = cell;
             self.alive[c as usize] = true;
             self.mark[c as usize] = 0;
             c
         } else {
-            let c = self.alive.len() as u32;
-            self.verts.extend_from_slice(verts);
-            self.nbrs.extend(std::iter::repeat_n(NONE, w));
+            let c = self.cells.len() as u32;
+            self.cells.push(cell);
             self.alive.push(true);
             self.mark.push(0);
+            self.new_at.push([NONE; W]);
             c
         }
     }
 
     /// Orientation of cell `c` with its vertex in slot `slot` replaced by the point `x`.
     fn orient_with(&self, c: u32, slot: usize, x: &[f64]) -> Sign {
-        let mut refs: [&[f64]; MAX_ORDER] = [&[]; MAX_ORDER];
-        for (i, &v) in self.cell(c).iter().enumerate() {
+        let mut refs: [&[f64]; W] = [&[]; W];
+        for (i, &v) in self.cells[c as usize].verts.iter().enumerate() {
             refs[i] = if i == slot { x } else { self.point(v) };
         }
-        orient(&refs[..self.dim + 1])
+        orient(&refs)
     }
 
     /// Whether the point `q` lies in the (perturbed) circumsphere of the finite cell `c`.
     fn finite_conflict(&self, c: u32, q: u32) -> bool {
-        let mut refs: [&[f64]; MAX_ORDER] = [&[]; MAX_ORDER];
-        let mut ranks = [0u32; MAX_ORDER];
-        for (i, &v) in self.cell(c).iter().enumerate() {
+        let mut refs: [&[f64]; W] = [&[]; W];
+        let mut ranks = [0u32; W];
+        for (i, &v) in self.cells[c as usize].verts.iter().enumerate() {
             refs[i] = self.point(v);
             ranks[i] = self.priority[v as usize];
         }
-        let k = self.dim;
-        insphere_perturbed(
-            &refs[..k + 1],
-            &ranks[..k + 1],
-            self.point(q),
-            self.priority[q as usize],
-        )
+        insphere_perturbed(&refs, &ranks, self.point(q), self.priority[q as usize])
     }
 
     /// Whether inserting `q` destroys cell `c`.
     fn conflict(&self, c: u32, q: u32) -> bool {
-        match self.infinite_slot(c) {
+        let cell = &self.cells[c as usize];
+        match cell.infinite_slot() {
             None => self.finite_conflict(c, q),
             Some(slot) => match self.orient_with(c, slot, self.point(q)) {
                 Ordering::Greater => true,
@@ -303,41 +359,37 @@ impl<'a> Builder<'a> {
                 // On the hull facet's hyperplane: inside its circumsphere within that hyperplane, which
                 // is the in-sphere test of the finite cell across the facet (any sphere through the
                 // facet cuts its hyperplane in the same sphere, weights included).
-                Ordering::Equal => self.finite_conflict(self.neighbor(c, slot), q),
+                Ordering::Equal => self.finite_conflict(cell.nbrs[slot], q),
             },
         }
     }
 
     fn start(&mut self, initial: &[u32]) -> Result<(), TriangulationError> {
-        let k = self.dim;
+        let k = Self::DIM;
         for c in 0..k {
-            self.inner[c] = initial.iter().map(|&v| self.point(v)[c]).sum::<f64>() / (k + 1) as f64;
+            self.inner[c] = initial.iter().map(|&v| self.point(v)[c]).sum::<f64>() / W as f64;
         }
-        let first = self.alloc(initial);
-        let mut ghosts = Vec::with_capacity(k + 1);
-        for i in 0..=k {
-            let mut verts = initial.to_vec();
-            verts[i] = NONE;
-            let g = self.alloc(&verts);
-            self.orient_ghost(g)?;
-            let slot = self
-                .infinite_slot(g)
-                .ok_or(TriangulationError::Internal("ghost without infinity"))?;
-            self.set_neighbor(g, slot, first);
-            self.set_neighbor(first, i, g);
-            ghosts.push(g);
+        let mut verts = [NONE; W];
+        verts.copy_from_slice(initial);
+        let first = self.alloc(verts);
+        let mut ghosts = [NONE; W];
+        for (i, ghost) in ghosts.iter_mut().enumerate() {
+            let mut g = verts;
+            g[i] = NONE;
+            *ghost = self.alloc(g);
+            self.cells[*ghost as usize].nbrs[i] = first;
+            self.cells[first as usize].nbrs[i] = *ghost;
         }
-        self.ridges.clear();
+        // Ghosts i and j share the facet without vertices i and j: slot j of ghost i and slot i of j.
+        for i in 0..W {
+            for j in 0..W {
+                if i != j {
+                    self.cells[ghosts[i] as usize].nbrs[j] = ghosts[j];
+                }
+            }
+        }
         for &g in &ghosts {
-            let slot = self
-                .infinite_slot(g)
-                .ok_or(TriangulationError::Internal("ghost without infinity"))?;
-            self.link_ridges_around(g, slot)?;
-        }
-        if !self.ridges.is_empty() {
-            return Err(TriangulationError::Internal(
-                "unmatched ridge in the initial simplex",
-            ));
+            self.orient_ghost(g)?;
         }
         self.last = first;
         Ok(())
@@ -346,8 +398,8 @@ impl<'a> Builder<'a> {
     /// Orders a ghost cell so that putting an outside point in place of infinity gives positive
     /// orientation (and the inner point negative).
     fn orient_ghost(&mut self, g: u32) -> Result<(), TriangulationError> {
-        let slot = self
-            .infinite_slot(g)
+        let slot = self.cells[g as usize]
+            .infinite_slot()
             .ok_or(TriangulationError::Internal("ghost without infinity"))?;
         let inner = std::mem::take(&mut self.inner);
         let o = self.orient_with(g, slot, &inner);
@@ -355,57 +407,23 @@ impl<'a> Builder<'a> {
         match o {
             Ordering::Less => Ok(()),
             Ordering::Greater => {
-                let (a, b) = if slot == 0 {
+                // Swap two slots (for one dimension, the only two: infinity moves).
+                let (a, b) = if W == 2 {
+                    (0, 1)
+                } else if slot == 0 {
                     (1, 2)
                 } else if slot == 1 {
                     (0, 2)
                 } else {
                     (0, 1)
                 };
-                if self.dim == 1 {
-                    // Two slots only: move infinity to the other slot.
-                    self.swap_slots(g, 0, 1);
-                } else {
-                    self.swap_slots(g, a, b);
-                }
+                let cell = &mut self.cells[g as usize];
+                cell.verts.swap(a, b);
+                cell.nbrs.swap(a, b);
                 Ok(())
             }
             Ordering::Equal => Err(TriangulationError::Internal("inner point on a hull facet")),
         }
-    }
-
-    fn swap_slots(&mut self, c: u32, a: usize, b: usize) {
-        let w = self.dim + 1;
-        let at = c as usize * w;
-        self.verts.swap(at + a, at + b);
-        self.nbrs.swap(at + a, at + b);
-    }
-
-    /// Registers (or matches) the facets of cell `c` that contain the vertex in slot `fixed`, keyed by
-    /// the ridge they share with the other cells of the same star.
-    fn link_ridges_around(&mut self, c: u32, fixed: usize) -> Result<(), TriangulationError> {
-        let k = self.dim;
-        for m in 0..=k {
-            if m == fixed {
-                continue;
-            }
-            let mut key: RidgeKey = [NONE - 1; MAX_ORDER - 1];
-            let mut n = 0;
-            for (i, &v) in self.cell(c).iter().enumerate() {
-                if i != fixed && i != m {
-                    key[n] = v;
-                    n += 1;
-                }
-            }
-            key[..n].sort_unstable();
-            if let Some((other, other_slot)) = self.ridges.remove(&key) {
-                self.set_neighbor(c, m, other);
-                self.set_neighbor(other, other_slot as usize, c);
-            } else {
-                self.ridges.insert(key, (c, m as u32));
-            }
-        }
-        Ok(())
     }
 
     fn next_random(&mut self) -> u64 {
@@ -418,7 +436,6 @@ impl<'a> Builder<'a> {
     /// Finds a cell in conflict with `q` by a stochastic visibility walk from the last new cell, with a
     /// scan of all cells as the fallback should the walk not finish.
     fn locate_conflict(&mut self, q: u32) -> Option<u32> {
-        let k = self.dim;
         let mut c = self.last;
         if !self.alive[c as usize] {
             c = self.alive.iter().position(|&a| a)? as u32;
@@ -426,18 +443,19 @@ impl<'a> Builder<'a> {
         let max_steps = 4 * self.alive.len() + 16;
         let qp = self.point(q);
         'walk: for _ in 0..max_steps {
-            if let Some(slot) = self.infinite_slot(c) {
+            let cell = self.cells[c as usize];
+            if let Some(slot) = cell.infinite_slot() {
                 if self.conflict(c, q) {
                     return Some(c);
                 }
-                c = self.neighbor(c, slot);
+                c = cell.nbrs[slot];
                 continue;
             }
-            let offset = (self.next_random() % (k as u64 + 1)) as usize;
-            for t in 0..=k {
-                let i = (t + offset) % (k + 1);
+            let offset = (self.next_random() % W as u64) as usize;
+            for t in 0..W {
+                let i = (t + offset) % W;
                 if self.orient_with(c, i, qp) == Ordering::Less {
-                    c = self.neighbor(c, i);
+                    c = cell.nbrs[i];
                     continue 'walk;
                 }
             }
@@ -448,7 +466,6 @@ impl<'a> Builder<'a> {
     }
 
     fn insert(&mut self, q: u32) -> Result<(), TriangulationError> {
-        let k = self.dim;
         let start = self.locate_conflict(q).ok_or(TriangulationError::Internal(
             "no cell in conflict with a new point",
         ))?;
@@ -469,8 +486,8 @@ impl<'a> Builder<'a> {
         self.conflicts.push(start);
         self.mark[start as usize] = in_conflict;
         while let Some(c) = self.stack.pop() {
-            for i in 0..=k {
-                let n = self.neighbor(c, i);
+            let nbrs = self.cells[c as usize].nbrs;
+            for (i, &n) in nbrs.iter().enumerate() {
                 let mark = self.mark[n as usize];
                 if mark == in_conflict {
                     continue;
@@ -485,81 +502,102 @@ impl<'a> Builder<'a> {
                 }
             }
         }
-        self.ridges.clear();
+        // One new cell on each boundary facet, joined to the cell outside.
         let boundary = std::mem::take(&mut self.boundary);
-        let mut last_finite = NONE;
-        let mut created = Vec::with_capacity(boundary.len());
+        let mut created = std::mem::take(&mut self.created);
+        created.clear();
         for &(c, i) in &boundary {
             let i = i as usize;
-            let mut verts = [NONE; MAX_ORDER];
-            verts[..=k].copy_from_slice(self.cell(c));
+            let old = self.cells[c as usize];
+            let mut verts = old.verts;
             verts[i] = q;
-            let outside = self.neighbor(c, i);
-            let new = self.alloc(&verts[..=k]);
-            self.set_neighbor(new, i, outside);
-            let back = (0..=k)
-                .find(|&j| self.neighbor(outside, j) == c)
-                .ok_or(TriangulationError::Internal("neighbour without back link"))?;
-            self.set_neighbor(outside, back, new);
-            if self.infinite_slot(new).is_some() {
+            let outside = old.nbrs[i];
+            let new = self.alloc(verts);
+            self.cells[new as usize].nbrs[i] = outside;
+            let back = self.cells[outside as usize].slot_towards(c)?;
+            self.cells[outside as usize].nbrs[back] = new;
+            self.new_at[c as usize][i] = new;
+            created.push((new, c, i as u32));
+        }
+        // Join the new cells to each other: the neighbour across the facet of a new cell that omits
+        // slot m lies around the ridge they share; rotate about that ridge through the cavity until a
+        // boundary facet is reached. New cells keep the slot layout of their old cell until oriented.
+        for &(new, c, i) in &created {
+            let i = i as usize;
+            for m in 0..W {
+                if m == i || self.cells[new as usize].nbrs[m] != NONE {
+                    continue;
+                }
+                let old = self.cells[c as usize];
+                let (mut cur, mut e, mut f) = (c, old.verts[m], old.verts[i]);
+                let mut steps = 0;
+                loop {
+                    let cell = self.cells[cur as usize];
+                    let slot_e = cell.slot_of(e)?;
+                    let next = cell.nbrs[slot_e];
+                    if self.mark[next as usize] != in_conflict {
+                        let other = self.new_at[cur as usize][slot_e];
+                        let slot_f = cell.slot_of(f)?;
+                        self.cells[new as usize].nbrs[m] = other;
+                        self.cells[other as usize].nbrs[slot_f] = new;
+                        break;
+                    }
+                    let back = self.cells[next as usize].slot_towards(cur)?;
+                    let g = self.cells[next as usize].verts[back];
+                    (cur, e, f) = (next, f, g);
+                    steps += 1;
+                    if steps > self.alive.len() {
+                        return Err(TriangulationError::Internal("ridge rotation does not end"));
+                    }
+                }
+            }
+        }
+        let mut last_finite = NONE;
+        for &(new, _, _) in &created {
+            if self.cells[new as usize].infinite_slot().is_some() {
                 self.orient_ghost(new)?;
             } else {
                 last_finite = new;
             }
-            created.push(new);
-        }
-        for &new in &created {
-            let slot = self
-                .cell(new)
-                .iter()
-                .position(|&v| v == q)
-                .ok_or(TriangulationError::Internal("new cell without its point"))?;
-            self.link_ridges_around(new, slot)?;
-        }
-        if !self.ridges.is_empty() {
-            return Err(TriangulationError::Internal(
-                "cavity boundary is not closed",
-            ));
         }
         for &c in &self.conflicts {
             self.alive[c as usize] = false;
         }
         self.free.extend_from_slice(&self.conflicts);
-        self.boundary = boundary;
         self.last = if last_finite != NONE {
             last_finite
         } else {
-            created[0]
+            created.first().map_or(self.last, |c| c.0)
         };
+        self.boundary = boundary;
+        self.created = created;
         Ok(())
     }
 
     fn finish(self) -> Triangulation {
-        let k = self.dim;
-        let w = k + 1;
-        let mut remap = vec![NONE; self.alive.len()];
+        let mut remap = vec![NONE; self.cells.len()];
         let mut count = 0u32;
-        for c in 0..self.alive.len() {
-            if self.alive[c] && !self.verts[c * w..(c + 1) * w].contains(&NONE) {
+        for (c, cell) in self.cells.iter().enumerate() {
+            if self.alive[c] && cell.infinite_slot().is_none() {
                 remap[c] = count;
                 count += 1;
             }
         }
-        let mut simplices = Vec::with_capacity(count as usize * w);
-        let mut neighbors = Vec::with_capacity(count as usize * w);
-        for c in 0..self.alive.len() {
+        let mut simplices = Vec::with_capacity(count as usize * W);
+        let mut neighbors = Vec::with_capacity(count as usize * W);
+        for (c, cell) in self.cells.iter().enumerate() {
             if remap[c] == NONE {
                 continue;
             }
-            simplices.extend_from_slice(&self.verts[c * w..(c + 1) * w]);
+            simplices.extend_from_slice(&cell.verts);
             neighbors.extend(
-                self.nbrs[c * w..(c + 1) * w]
+                cell.nbrs
                     .iter()
-                    .map(|&n| remap[n as usize]),
+                    .map(|&n| remap.get(n as usize).copied().unwrap_or(NONE)),
             );
         }
         Triangulation {
-            dim: k,
+            dim: Self::DIM,
             simplices,
             neighbors,
         }

@@ -2,7 +2,7 @@
 
 use super::affine::AffineFrame;
 use super::cells::symmetric_subdivision;
-use super::complex::Complex;
+use super::complex::{Complex, affine_maps};
 use super::delaunay::{NONE, TriangulationError, lexicographic_priority, triangulate};
 use super::error::{BuildError, QueryError};
 use super::locate::{Landing, Locator, MAX_DIM};
@@ -131,8 +131,9 @@ impl PoseSpace {
                 }
                 TriangulationError::Internal(what) => BuildError::Internal(what.into()),
             })?;
-            let sub = symmetric_subdivision(&tri, &working);
-            Some(Complex::new(&working, k, &tri, sub))
+            let affine = affine_maps(&working, k, &tri.simplices);
+            let sub = symmetric_subdivision(&tri, &working, &affine);
+            Some(Complex::new(&working, k, &tri, affine, sub))
         };
         let space = Self {
             dim,

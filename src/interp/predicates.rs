@@ -17,25 +17,36 @@ pub(crate) const MAX_ORDER: usize = 9;
 
 const UNIT_ROUNDOFF: f64 = f64::EPSILON * 0.5;
 
-/// Sign of an `n × n` determinant from its `f64` approximation, or `None` when rounding could flip it.
+/// Sign of an `N × N` determinant from its `f64` approximation, or `None` when rounding could flip it.
 ///
-/// `m` is row-major and is overwritten by its LU factors; `row_err[i]` bounds the Euclidean norm of the
-/// error in row `i` of `m` against the exact matrix.
-fn filtered_det_sign(m: &mut [f64], n: usize, row_err: &mut [f64]) -> Option<Sign> {
-    let mut row_norm = [0.0f64; MAX_ORDER];
-    for i in 0..n {
-        let row = &m[i * n..(i + 1) * n];
-        row_norm[i] = row.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if row_norm[i] == 0.0 {
+/// `m` is overwritten by its LU factors; `row_err[i]` bounds the max-norm of the error in row `i` of `m`
+/// against the exact matrix.
+///
+/// The bound: Gaussian elimination with partial pivoting computes `L U = A + E` with
+/// `|E| <= γ_N |L| |U|` elementwise (Higham, Thm 9.3), and for row perturbations `D`,
+/// `|det(A + D) - det(A)| <= prod(|a_i| + |d_i|) - prod |a_i|` in Euclidean row norms (Hadamard);
+/// max-norms times `sqrt(N)` bound those.
+#[inline]
+fn filtered_det_sign<const N: usize>(
+    m: &mut [[f64; N]; N],
+    row_err: &mut [f64; N],
+) -> Option<Sign> {
+    let mut row_max = [0.0f64; N];
+    for i in 0..N {
+        row_max[i] = m[i].iter().fold(0.0f64, |a, v| larger(a, v.abs()));
+        if row_max[i] == 0.0 {
             return None;
         }
     }
+    // Elimination on whole rows (the eliminated columns are zero in both rows, so this changes nothing
+    // there) keeps the inner loop fixed-length for the compiler; the multipliers go to `lower`.
+    let mut lower = [[0.0f64; N]; N];
     let mut negate = false;
-    for k in 0..n {
+    for k in 0..N {
         let mut pivot_row = k;
-        let mut best = m[k * n + k].abs();
-        for r in k + 1..n {
-            let v = m[r * n + k].abs();
+        let mut best = m[k][k].abs();
+        for r in k + 1..N {
+            let v = m[r][k].abs();
             if v > best {
                 best = v;
                 pivot_row = r;
@@ -45,51 +56,52 @@ fn filtered_det_sign(m: &mut [f64], n: usize, row_err: &mut [f64]) -> Option<Sig
             return None;
         }
         if pivot_row != k {
-            for c in 0..n {
-                m.swap(k * n + c, pivot_row * n + c);
-            }
-            row_norm.swap(k, pivot_row);
+            m.swap(k, pivot_row);
+            lower.swap(k, pivot_row);
+            row_max.swap(k, pivot_row);
             row_err.swap(k, pivot_row);
             negate = !negate;
         }
-        let pivot = m[k * n + k];
-        for r in k + 1..n {
-            let factor = m[r * n + k] / pivot;
-            m[r * n + k] = factor;
-            for c in k + 1..n {
-                m[r * n + c] -= factor * m[k * n + c];
+        let pivot_row_values = m[k];
+        let pivot = pivot_row_values[k];
+        for r in k + 1..N {
+            let factor = m[r][k] / pivot;
+            lower[r][k] = factor;
+            let row = &mut m[r];
+            for c in 0..N {
+                row[c] -= factor * pivot_row_values[c];
             }
         }
     }
-    let gamma = (n as f64 * UNIT_ROUNDOFF) / (1.0 - n as f64 * UNIT_ROUNDOFF);
-    let mut upper_norm = [0.0f64; MAX_ORDER];
+    let n = N as f64;
+    let gamma = (n * UNIT_ROUNDOFF) / (1.0 - n * UNIT_ROUNDOFF);
     let mut det = 1.0f64;
-    for i in 0..n {
-        upper_norm[i] = m[i * n + i..(i + 1) * n]
-            .iter()
-            .map(|v| v * v)
-            .sum::<f64>()
-            .sqrt();
-        det *= m[i * n + i];
+    let mut upper_max = [0.0f64; N];
+    for i in 0..N {
+        upper_max[i] = m[i][i..].iter().fold(0.0f64, |a, v| larger(a, v.abs()));
+        det *= m[i][i];
     }
     if !det.is_finite() || det.abs() < 1e-280 {
         return None;
     }
-    // |det(A + D) - det(A)| <= prod(|a_i| + |d_i|) - prod |a_i|, evaluated without cancellation.
-    let mut log_growth = 0.0f64;
-    let mut log_base = 0.0f64;
-    for i in 0..n {
+    // prod(b_i + x_i) - prod b_i <= prod b_i * (sum x_i / b_i) * exp(sum x_i / b_i), and the exponential
+    // is below 1.0011 while the sum stays under 1e-3 (past that the filter gives up).
+    let mut base_product = 1.0f64;
+    let mut relative = 0.0f64;
+    for i in 0..N {
         let lu_row: f64 = (0..i)
-            .map(|k| m[i * n + k].abs() * upper_norm[k])
+            .map(|k| lower[i][k].abs() * upper_max[k])
             .sum::<f64>()
-            + upper_norm[i];
-        let lu_err = gamma * lu_row;
-        let base = row_norm[i] + row_err[i];
-        log_base += base.ln();
-        log_growth += ((row_err[i] + lu_err) / base).ln_1p();
+            + upper_max[i];
+        let base = row_max[i] + row_err[i];
+        base_product *= base;
+        relative += (row_err[i] + gamma * lu_row) / base;
     }
-    let perturbation = log_base.exp() * log_growth.exp_m1();
-    let bound = 1.0001 * (perturbation + gamma * det.abs()) + 1e-300;
+    if relative > 1e-3 || !base_product.is_finite() {
+        return None;
+    }
+    let hadamard = n.powf(0.5 * n);
+    let bound = 1.0001 * (hadamard * base_product * relative * 1.0011 + gamma * det.abs()) + 1e-300;
     if det.abs() > bound {
         let sign = det.partial_cmp(&0.0).unwrap_or(Ordering::Equal);
         Some(if negate { sign.reverse() } else { sign })
@@ -98,25 +110,44 @@ fn filtered_det_sign(m: &mut [f64], n: usize, row_err: &mut [f64]) -> Option<Sig
     }
 }
 
+/// The larger of two non-negative numbers (no NaN handling, unlike `f64::max`).
+#[inline(always)]
+fn larger(a: f64, b: f64) -> f64 {
+    if b > a { b } else { a }
+}
+
 /// Sign of `det [p_j - p_0]_{j=1..k}`: positive when the `k + 1` points are positively oriented.
 pub(crate) fn orient(points: &[&[f64]]) -> Sign {
-    let k = points.len() - 1;
-    let mut m = [0.0f64; MAX_ORDER * MAX_ORDER];
-    let mut err = [0.0f64; MAX_ORDER];
+    let filtered = match points.len() - 1 {
+        1 => orient_filtered::<1>(points),
+        2 => orient_filtered::<2>(points),
+        3 => orient_filtered::<3>(points),
+        4 => orient_filtered::<4>(points),
+        5 => orient_filtered::<5>(points),
+        6 => orient_filtered::<6>(points),
+        7 => orient_filtered::<7>(points),
+        8 => orient_filtered::<8>(points),
+        _ => None,
+    };
+    filtered.unwrap_or_else(|| exact::orientation_sign(points))
+}
+
+#[inline]
+fn orient_filtered<const K: usize>(points: &[&[f64]]) -> Option<Sign> {
+    let mut m = [[0.0f64; K]; K];
+    let mut err = [0.0f64; K];
     let p0 = points[0];
-    for j in 1..=k {
-        let mut norm2 = 0.0;
-        for c in 0..k {
-            let v = points[j][c] - p0[c];
-            m[(j - 1) * k + c] = v;
-            norm2 += v * v;
+    for j in 0..K {
+        let p = points[j + 1];
+        let mut largest = 0.0f64;
+        for c in 0..K {
+            let v = p[c] - p0[c];
+            m[j][c] = v;
+            largest = larger(largest, v.abs());
         }
-        err[j - 1] = UNIT_ROUNDOFF * norm2.sqrt();
+        err[j] = UNIT_ROUNDOFF * largest;
     }
-    if let Some(sign) = filtered_det_sign(&mut m[..k * k], k, &mut err[..k]) {
-        return sign;
-    }
-    exact::orientation_sign(points)
+    filtered_det_sign(&mut m, &mut err)
 }
 
 /// Sign of the lifted determinant `det [y_i - q, |y_i - q|^2]_{i=0..k}`.
@@ -124,24 +155,39 @@ pub(crate) fn orient(points: &[&[f64]]) -> Sign {
 /// For a positively oriented simplex `y` (see [`orient`]) with `k` odd this is negative, and with `k` even
 /// positive, exactly when `q` lies strictly inside its circumsphere; [`insphere`] hides that parity.
 fn lifted(points: &[&[f64]], q: &[f64]) -> Sign {
-    let k = q.len();
-    let n = k + 1;
-    let mut m = [0.0f64; MAX_ORDER * MAX_ORDER];
-    let mut err = [0.0f64; MAX_ORDER];
-    for (i, y) in points.iter().enumerate() {
+    let filtered = match q.len() {
+        1 => lifted_filtered::<1, 2>(points, q),
+        2 => lifted_filtered::<2, 3>(points, q),
+        3 => lifted_filtered::<3, 4>(points, q),
+        4 => lifted_filtered::<4, 5>(points, q),
+        5 => lifted_filtered::<5, 6>(points, q),
+        6 => lifted_filtered::<6, 7>(points, q),
+        7 => lifted_filtered::<7, 8>(points, q),
+        8 => lifted_filtered::<8, 9>(points, q),
+        _ => None,
+    };
+    filtered.unwrap_or_else(|| exact::lifted_sign(points, q))
+}
+
+/// The `f64` filter of [`lifted`] for `K` dimensions (`N = K + 1`).
+#[inline]
+fn lifted_filtered<const K: usize, const N: usize>(points: &[&[f64]], q: &[f64]) -> Option<Sign> {
+    let mut m = [[0.0f64; N]; N];
+    let mut err = [0.0f64; N];
+    for (i, y) in points.iter().enumerate().take(N) {
         let mut norm2 = 0.0;
-        for c in 0..k {
+        let mut largest = 0.0f64;
+        for c in 0..K {
             let v = y[c] - q[c];
-            m[i * n + c] = v;
+            m[i][c] = v;
             norm2 += v * v;
+            largest = larger(largest, v.abs());
         }
-        m[i * n + k] = norm2;
-        err[i] = UNIT_ROUNDOFF * norm2.sqrt() + (k as f64 + 4.0) * UNIT_ROUNDOFF * norm2;
+        m[i][K] = norm2;
+        // Differences are rounded once (relative u); the sum of squares within (K + 4) u.
+        err[i] = UNIT_ROUNDOFF * largest + (K as f64 + 4.0) * UNIT_ROUNDOFF * norm2;
     }
-    if let Some(sign) = filtered_det_sign(&mut m[..n * n], n, &mut err[..n]) {
-        return sign;
-    }
-    exact::lifted_sign(points, q)
+    filtered_det_sign(&mut m, &mut err)
 }
 
 /// Where `q` lies against the circumsphere of a simplex, without tie-breaking.
