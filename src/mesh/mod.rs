@@ -13,6 +13,7 @@ mod accessor;
 mod animation;
 mod base64;
 mod buffers;
+pub mod demo;
 mod error;
 mod glb;
 mod gltf_import;
