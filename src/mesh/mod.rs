@@ -16,6 +16,7 @@ mod buffers;
 pub mod demo;
 mod error;
 mod glb;
+mod gltf_export;
 mod gltf_import;
 mod import_animation;
 mod import_mesh;
@@ -30,6 +31,7 @@ use glam::{Mat4, Vec3};
 
 pub use animation::{AnimatedProperty, Animation, AnimationChannel, ChannelValues, Interpolation};
 pub use error::{ImportError, ImportErrorKind};
+pub use gltf_export::{ExportError, write_glb};
 pub use gltf_import::{import_gltf, import_gltf_slice};
 pub use normals::area_weighted_normals;
 pub use shapes::ShapeInfo;
