@@ -64,3 +64,31 @@ pub(crate) fn corrective(
         normal_deltas: Some(normal_deltas),
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::super::{SAMPLE_POSES, build_demo, rig::PoseFrames};
+    use super::*;
+
+    #[test]
+    fn corrected_normals_skin_to_the_reference_normals() {
+        let demo = build_demo();
+        let primitive = &demo.asset.meshes[0].primitives[0];
+        let attributes = primitive.skin.as_ref().unwrap();
+        for (t, (name, values)) in SAMPLE_POSES.iter().skip(1).enumerate() {
+            let frames = PoseFrames::new(&demo.asset.nodes, values);
+            let matrices = blend_matrices(&demo.asset.skins[0], attributes, &frames.world);
+            let reference = demo.reference_positions(values);
+            let expected = area_weighted_normals(&reference, &primitive.indices);
+            let deltas = primitive.targets[t].normal_deltas.as_ref().unwrap();
+            let mut worst = 0.0f64;
+            for (i, m) in matrices.iter().enumerate() {
+                let rest = (primitive.normals[i] + deltas[i]).as_dvec3();
+                let skinned = (linear_part(m).inverse().transpose() * rest).normalize();
+                worst = worst.max(skinned.angle_between(expected[i].as_dvec3()));
+            }
+            assert!(worst < 1e-3, "{name}: {worst} rad");
+        }
+    }
+}
