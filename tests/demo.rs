@@ -313,3 +313,55 @@ fn demo_round_trips_through_glb() {
     let names: Vec<String> = back.shapes().into_iter().map(|s| s.name).collect();
     assert!(names.contains(&"arm/elbow_90".to_owned()), "{names:?}");
 }
+
+#[test]
+#[allow(clippy::print_stderr)]
+fn reference_keeps_volume_where_lbs_loses_it() {
+    let demo = demo();
+    let rest = demo.volume(&demo.asset.meshes[0].primitives[0].positions);
+    let none = one_hot(demo, None);
+    eprintln!("pose                     reference   plain LBS   (volume change)");
+    for pose in demo.region.poses.iter().skip(1) {
+        let reference = demo.volume(&demo.reference_positions(&pose.values)) / rest - 1.0;
+        let lbs = demo.volume(&demo.lbs_positions(&pose.values, &none)) / rest - 1.0;
+        eprintln!(
+            "{:<22} {:>+9.2} % {:>+9.2} %",
+            pose.name,
+            100.0 * reference,
+            100.0 * lbs
+        );
+        // At full flexion the contact squeezes some flesh out; elsewhere the bend keeps it.
+        let allowed = if pose.values[2] > 120.0 { 0.025 } else { 0.01 };
+        assert!(reference.abs() < allowed, "{}: {reference}", pose.name);
+        // LBS collapses (at 145° it also folds through itself, which hides part of the loss).
+        assert!(lbs < -0.01, "{}: LBS loses only {lbs}", pose.name);
+    }
+}
+
+#[test]
+fn reference_has_no_kinks_along_dof_paths() {
+    // The largest second difference along a path shrinks ~4× when the step halves if the
+    // path is C¹, but only ~2× once the steps are fine enough to resolve a kink.
+    // (A cubic instead of a quintic profile in the sideways spread gives 2.8 and 3.0 here.)
+    let demo = demo();
+    for to in [[0.0, 0.0, 145.0], [90.0, 90.0, 145.0]] {
+        let worst_second_difference = |steps: u32| {
+            let at = |k: u32| {
+                let t = f64::from(k) / f64::from(steps);
+                demo.reference_positions(&to.map(|v| t * v))
+            };
+            let (mut a, mut b) = (at(0), at(1));
+            let mut worst = 0.0f32;
+            for k in 2..=steps {
+                let c = at(k);
+                for i in 0..a.len() {
+                    worst = worst.max((a[i] - 2.0 * b[i] + c[i]).length());
+                }
+                (a, b) = (b, c);
+            }
+            worst
+        };
+        let (coarse, fine) = (worst_second_difference(400), worst_second_difference(800));
+        assert!(coarse / fine > 3.4, "{to:?}: {coarse} / {fine}");
+    }
+}
