@@ -10,11 +10,13 @@
 //! proximal line up to the mitre, an arc of radius `M(h) − h` centred on the mitre line, the
 //! distal line. `M(h)` is a smooth maximum of `h` and `R`, so outer generators get round arcs
 //! (the stretched skin over the elbow) and inner ones a near-sharp corner on the mitre plane
-//! (the crease where forearm meets upper arm). Inner generators are shorter than at rest,
-//! outer ones longer; the material of each generator is slid along it by a smooth monotone
-//! remap over a window that grows with the mitre depth, so the two limbs never pass through
-//! each other and no triangle flips. Compressed material spreads sideways (see
-//! [`BendPoint::stretch`]), which keeps the volume.
+//! (the crease where forearm meets upper arm). Inner generators get much shorter than at
+//! rest, outer ones longer (or, for a round fillet at a sharp angle, a little shorter); the
+//! material of each generator is slid along it by a smooth monotone remap over a window that
+//! grows with the mitre depth, so material keeps its order along the bone (no folds) and the
+//! proximal limb stays on its side of the mitre plane, the distal limb on the other: the
+//! limbs meet in a crease instead of passing through each other. [`spread`] gives the
+//! sideways widening that pays back the squeezed volume.
 //!
 //! At `phi = 0` the bend is the identity; it is smooth (C¹) in `x`, `h` and `phi`, and the
 //! first-order term in `phi` is linear in the rotation vector, so a ball joint built from it

@@ -16,7 +16,12 @@
 //!
 //! Between the sample poses the correctives are blended with weights from the pose space;
 //! [`DemoCharacter::corrective_error`] measures how far that lands from the reference, the
-//! figure of merit for simplicial interpolation (and for any other weighting).
+//! figure of merit for simplicial interpolation (and for any other weighting: pass any
+//! per-shape weights). [`random_poses`] with [`FIGURE_SEED`] draws the test poses.
+//!
+//! `assets/demo_arm.glb` is this asset written by [`crate::mesh::write_glb`]; `tests/demo.rs`
+//! checks that the generator still writes exactly those bytes, and rewrites the file when run
+//! with `POSESPACE_UPDATE_DEMO=1`.
 
 mod bend;
 mod correctives;

@@ -3,7 +3,9 @@
 //! It uses the skeleton's joint frames but never the skin weights. Per vertex (rest position
 //! `v`, in the shoulder's rest frame):
 //!
-//! 1. muscles: `v' = v + bulge(v)` (biceps with elbow flexion, deltoid with shoulder swing);
+//! 1. volume: `v' = v + muscles(v) + displaced(v)`: a biceps bulge with elbow flexion, a
+//!    deltoid bulge with shoulder swing, and at each joint the flesh its bend squeezes out of
+//!    the crease, pushed onto the inner side and the flanks (`∝ 2·tan(φ/2) − φ`);
 //! 2. elbow: `v'` bent about the elbow by [`super::bend`] in the elbow's bending plane
 //!    (upper-arm space, as if the shoulder were at rest), the offset along the bend's hinge
 //!    axis widened where the bend squeezes the sleeve (flesh pushed sideways);
@@ -12,9 +14,14 @@
 //!    rotation at `v'`. Where the shoulder bend is rigid this is exactly the upper arm's
 //!    transform applied to step 2.
 //!
-//! At rest every step is the identity. Outside the joints' windows each vertex moves
-//! rigidly with its bone, exactly as the skeleton says; so the correctives it implies are
-//! local to the joints.
+//! At rest every step is the identity; the result is C¹ in the DOFs (a test checks). Outside
+//! the joints' windows each vertex moves rigidly with its bone, exactly as the skeleton says,
+//! so the correctives it implies are local to the joints. The windows grow with the mitre
+//! depth `h·tan(φ/2)`: at full elbow flexion the inner side's window spans most of both
+//! limbs, as a tube that thick really presses together over that length.
+//!
+//! Volume change against the rest mesh (LBS in brackets): within ±0.6 % (−1.2 … −4.6 %)
+//! at every 90° sample, −1.7 … −2.1 % (−2.2 … −5.6 %) at full flexion.
 
 use glam::{DQuat, DVec3};
 
@@ -48,8 +55,9 @@ const ELBOW_DISPLACED: (f64, f64) = (0.0030, 0.14);
 /// See [`ELBOW_DISPLACED`].
 const SHOULDER_DISPLACED: (f64, f64) = (0.0080, 0.14);
 
-/// Exponent of the sideways spread: a generator compressed to `s` of its length widens the
-/// section along the hinge axis by `s^-γ`.
+/// Exponent of the sideways spread: where the bend compresses the sleeve's neutral line to
+/// `s` of its length, the section widens along the hinge axis by `s^-γ` (see
+/// [`super::bend::spread`]).
 const SPREAD: f64 = 0.35;
 
 /// One joint's bend in its own frame: swing axis `axis` (unit, perpendicular to the bone
