@@ -382,3 +382,35 @@ fn a_dragged_pose_walks_from_where_it_was() {
         }
     }
 }
+
+#[test]
+fn a_batch_gives_the_same_weights_as_single_queries() {
+    let mut s = 5u64;
+    let mut rnd = || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for d in [2, 3, 5] {
+        let samples: Vec<Vec<f64>> = (0..30)
+            .map(|_| (0..d).map(|_| rnd() * 100.0).collect())
+            .collect();
+        let space = build(&samples);
+        // Enough queries for the parallel path, some far outside, one invalid.
+        let mut poses: Vec<f64> = (0..5000 * d).map(|_| rnd() * 140.0 - 20.0).collect();
+        poses[7 * d] = f64::NAN;
+        let mut batch = posespace::interp::BatchWeights::default();
+        space.weights_batch(&poses, &mut batch);
+        assert_eq!(batch.len(), 5000);
+        for (i, pose) in poses.chunks(d).enumerate() {
+            let single = space.weights(pose);
+            let row: Vec<(usize, f64)> = batch.row(i).collect();
+            assert_eq!(row.len(), single.len(), "query {i}");
+            for ((a, wa), (b, wb)) in row.iter().zip(single.entries()) {
+                assert_eq!(a, b);
+                assert!((wa - wb).abs() < 1e-12);
+            }
+        }
+    }
+}

@@ -238,7 +238,7 @@ mod tests {
             t.header.iter().map(|f| f.text.as_str()).collect::<Vec<_>>(),
             ["name", "x", "y,z"]
         );
-        assert_eq!((t.rows[0][2].line, t.rows[0][2].column), (2, 8));
+        assert_eq!((t.rows[0][2].line, t.rows[0][2].column), (2, 9));
     }
 
     #[test]

@@ -3,6 +3,8 @@
 
 use super::cells::{Subdivision, determinant};
 use super::delaunay::{NONE, Triangulation};
+use super::grid::StartGrid;
+use super::locate::Walk;
 use rustc_hash::FxHashMap;
 
 /// The triangulated pose space in its working coordinates (normalised, reduced to the affine rank).
@@ -26,12 +28,12 @@ pub(crate) struct Complex {
     pub cell_of_simplex: Vec<u32>,
     /// Sample ids of each Delaunay cell.
     pub cells: Vec<Vec<u32>>,
-    /// A simplex incident to each sample.
-    pub sample_simplex: Vec<u32>,
     /// The hull boundary.
     pub hull: Hull,
     /// Whether co-spherical cells were split symmetrically (false only if that split failed).
     pub symmetric: bool,
+    /// Start simplices for unrelated queries.
+    pub grid: StartGrid,
 }
 
 /// The boundary of the triangulated region: facets of simplices with no neighbour.
@@ -52,6 +54,8 @@ pub(crate) struct Hull {
     pub projection: Vec<f64>,
     /// Samples that are vertices of the hull.
     pub samples: Vec<u32>,
+    /// Their coordinates, `dim` per sample.
+    pub sample_coords: Vec<f64>,
     /// Hull facet incident to each vertex (`NONE` for interior vertices).
     pub vertex_facet: Vec<u32>,
 }
@@ -153,17 +157,7 @@ impl Complex {
         symmetric: bool,
         affine: Option<Vec<f64>>,
     ) -> Self {
-        let w = dim + 1;
-        let count = simplices.len() / w;
         let affine = affine.unwrap_or_else(|| affine_maps(&coords, dim, &simplices));
-        let mut sample_simplex = vec![NONE; n_samples];
-        for s in 0..count {
-            for &v in &simplices[s * w..(s + 1) * w] {
-                if (v as usize) < n_samples && sample_simplex[v as usize] == NONE {
-                    sample_simplex[v as usize] = s as u32;
-                }
-            }
-        }
         let mut complex = Self {
             dim,
             n_samples,
@@ -174,11 +168,12 @@ impl Complex {
             affine,
             cell_of_simplex,
             cells,
-            sample_simplex,
             hull: Hull::default(),
             symmetric,
+            grid: StartGrid::default(),
         };
         complex.hull = complex.build_hull();
+        complex.grid = complex.build_grid();
         complex
     }
 
@@ -201,6 +196,43 @@ impl Complex {
     /// Coordinates of vertex `v`.
     pub fn vertex(&self, v: u32) -> &[f64] {
         &self.coords[v as usize * self.dim..(v as usize + 1) * self.dim]
+    }
+
+    /// The barycentric map of simplex `s`: its first vertex, then its inverse edge matrix.
+    #[inline]
+    pub fn affine_block(&self, s: usize) -> &[f64] {
+        let stride = self.dim + self.dim * self.dim;
+        &self.affine[s * stride..(s + 1) * stride]
+    }
+
+    fn build_grid(&self) -> StartGrid {
+        let k = self.dim;
+        let mut lower = vec![f64::INFINITY; k];
+        let mut upper = vec![f64::NEG_INFINITY; k];
+        for v in 0..self.n_samples {
+            for c in 0..k {
+                lower[c] = lower[c].min(self.coords[v * k + c]);
+                upper[c] = upper[c].max(self.coords[v * k + c]);
+            }
+        }
+        let mut last = 0u32;
+        StartGrid::build(&lower, &upper, 4 * self.len() + 16, |center| {
+            let walk = match k {
+                1 => self.walk_k::<1>(center, last),
+                2 => self.walk_k::<2>(center, last),
+                3 => self.walk_k::<3>(center, last),
+                4 => self.walk_k::<4>(center, last),
+                5 => self.walk_k::<5>(center, last),
+                6 => self.walk_k::<6>(center, last),
+                7 => self.walk_k::<7>(center, last),
+                _ => self.walk_k::<8>(center, last),
+            };
+            last = match walk {
+                Walk::Inside(s, _) => s,
+                Walk::Exit(f) => self.hull.facets.get(f as usize).map_or(0, |h| h.0),
+            };
+            last
+        })
     }
 
     fn affine_of(&self, s: usize) -> (&[f64], &[f64]) {
@@ -285,6 +317,10 @@ impl Complex {
             .filter(|&v| hull.vertex_facet[v as usize] != NONE)
             .collect();
         samples.sort_unstable();
+        hull.sample_coords = samples
+            .iter()
+            .flat_map(|&v| self.vertex(v).iter().copied())
+            .collect();
         hull.samples = samples;
         // Ridge adjacency between hull facets.
         hull.ridge_neighbors = vec![NONE; hull.facets.len() * w];

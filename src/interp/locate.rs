@@ -12,12 +12,15 @@ const INSIDE_TOLERANCE: f64 = 1e-12;
 
 /// Remembers where the last query landed, so that a pose dragged smoothly costs a short walk.
 ///
-/// Keep one per stream of related queries (a slider drag, an animation); a fresh one starts from the
-/// sample nearest the first pose.
+/// Keep one per stream of related queries (a slider drag, an animation); a fresh one starts from a
+/// precomputed grid of start simplices.
 #[derive(Clone, Copy, Debug)]
 pub struct Locator {
     pub(crate) simplex: u32,
     pub(crate) facet: u32,
+    /// For unrelated queries (batches): if the last simplex does not hold the query, restart from the
+    /// grid instead of walking from there.
+    pub(crate) unrelated: bool,
 }
 
 impl Default for Locator {
@@ -25,6 +28,17 @@ impl Default for Locator {
         Self {
             simplex: NONE,
             facet: NONE,
+            unrelated: false,
+        }
+    }
+}
+
+impl Locator {
+    /// A locator for a batch of unrelated queries.
+    pub(crate) fn for_batch() -> Self {
+        Self {
+            unrelated: true,
+            ..Self::default()
         }
     }
 }
@@ -43,12 +57,38 @@ pub(crate) struct Landing {
 impl Complex {
     /// Locates `z`: the simplex holding it, or the nearest point of the hull.
     pub fn locate(&self, z: &[f64], hint: &mut Locator) -> Landing {
-        let start = if (hint.simplex as usize) < self.len() {
+        match self.dim {
+            1 => self.locate_k::<1>(z, hint),
+            2 => self.locate_k::<2>(z, hint),
+            3 => self.locate_k::<3>(z, hint),
+            4 => self.locate_k::<4>(z, hint),
+            5 => self.locate_k::<5>(z, hint),
+            6 => self.locate_k::<6>(z, hint),
+            7 => self.locate_k::<7>(z, hint),
+            _ => self.locate_k::<8>(z, hint),
+        }
+    }
+
+    fn locate_k<const K: usize>(&self, z: &[f64], hint: &mut Locator) -> Landing {
+        let valid = (hint.simplex as usize) < self.len();
+        let start = if valid && !hint.unrelated {
             hint.simplex
         } else {
-            self.nearest_sample_simplex(z)
+            if valid {
+                let bary = self.barycentric_k::<K>(hint.simplex as usize, z);
+                if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
+                    let mut bary = bary;
+                    clamp_normalize(&mut bary[..=K]);
+                    return Landing {
+                        simplex: hint.simplex,
+                        bary,
+                        outside: None,
+                    };
+                }
+            }
+            self.grid.start(z)
         };
-        let landing = match self.walk(z, start) {
+        let landing = match self.walk_k::<K>(z, start) {
             Walk::Inside(s, bary) => Landing {
                 simplex: s,
                 bary,
@@ -70,38 +110,49 @@ impl Complex {
         landing
     }
 
-    /// A simplex incident to the sample nearest `z` (a good walk start for an unrelated query).
-    pub fn nearest_sample_simplex(&self, z: &[f64]) -> u32 {
-        let k = self.dim;
-        let mut best = (f64::INFINITY, 0u32);
-        for v in 0..self.n_samples {
-            let p = &self.coords[v * k..(v + 1) * k];
-            let d: f64 = (0..k).map(|c| (p[c] - z[c]).powi(2)).sum();
-            if d < best.0 && self.sample_simplex[v] != NONE {
-                best = (d, self.sample_simplex[v]);
-            }
+    /// Barycentric coordinates of `z` in simplex `s`, for a working dimension `K` known at compile time.
+    #[inline]
+    fn barycentric_k<const K: usize>(&self, s: usize, z: &[f64]) -> [f64; MAX_DIM + 1] {
+        let stride = K + K * K;
+        let block = &self.affine_block(s)[..stride];
+        let (origin, inv) = block.split_at(K);
+        let mut d = [0.0f64; K];
+        for c in 0..K {
+            d[c] = z[c] - origin[c];
         }
-        best.1
+        let mut out = [0.0f64; MAX_DIM + 1];
+        let mut rest = 1.0;
+        for (j, row) in inv.chunks_exact(K).enumerate() {
+            let mut acc = 0.0;
+            for c in 0..K {
+                acc += row[c] * d[c];
+            }
+            out[j + 1] = acc;
+            rest -= acc;
+        }
+        out[0] = rest;
+        out
     }
 
-    fn walk(&self, z: &[f64], start: u32) -> Walk {
-        let w = self.dim + 1;
-        let mut bary = [0.0; MAX_DIM + 1];
+    /// A visibility walk towards `z` from simplex `start`.
+    pub(crate) fn walk_k<const K: usize>(&self, z: &[f64], start: u32) -> Walk {
         let mut s = start as usize;
         let max_steps = 64 + 4 * self.len();
         let mut previous = NONE;
         for _ in 0..max_steps {
-            self.barycentric(s, z, &mut bary);
+            let bary = self.barycentric_k::<K>(s, z);
             let mut low = (0usize, f64::INFINITY);
-            for (i, &b) in bary[..w].iter().enumerate() {
+            for (i, &b) in bary[..=K].iter().enumerate() {
                 // Never step straight back: on degenerate input that could ping-pong forever.
-                if b < low.1 && self.neighbor(s, i) != previous {
+                let n = self.neighbor(s, i);
+                if b < low.1 && (n == NONE || n != previous) {
                     low = (i, b);
                 }
             }
             if low.1 >= -INSIDE_TOLERANCE {
-                if bary[..w].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
-                    clamp_normalize(&mut bary[..w]);
+                if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
+                    let mut bary = bary;
+                    clamp_normalize(&mut bary[..=K]);
                     return Walk::Inside(s as u32, bary);
                 }
                 break;
@@ -178,25 +229,39 @@ impl Complex {
     fn clamp_to_hull(&self, z: &[f64], first: u32, exit: u32) -> Landing {
         let k = self.dim;
         let mut bary = [0.0; MAX_DIM + 1];
-        // Fast path: the orthogonal projection onto a facet that `z` is beyond, landing inside it.
-        for f in [first, exit] {
-            let n = &self.hull.normals[f as usize * k..(f as usize + 1) * k];
-            let h: f64 = (0..k).map(|c| n[c] * z[c]).sum::<f64>() - self.hull.offsets[f as usize];
-            if h > 0.0 {
+        // Fast path: the orthogonal projection onto a facet that `z` is beyond, landing inside it, is the
+        // nearest hull point (the facet's normal is the normal cone there). Look for one near where the
+        // last query landed, then near where the walk left the hull.
+        let w = k + 1;
+        for from in [first, exit] {
+            let mut f = from;
+            for _ in 0..(2 * k + 2) {
+                let n = &self.hull.normals[f as usize * k..(f as usize + 1) * k];
+                let h: f64 =
+                    (0..k).map(|c| n[c] * z[c]).sum::<f64>() - self.hull.offsets[f as usize];
                 self.project_onto_facet(f as usize, z, &mut bary);
-                if bary[..=k].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
-                    return self.landing_on_facet(f, bary, h);
+                let (_, slot) = self.hull_facet(f as usize);
+                let mut low = (usize::MAX, -INSIDE_TOLERANCE);
+                for j in 0..w {
+                    if j != slot && bary[j] < low.1 {
+                        low = (j, bary[j]);
+                    }
                 }
+                if low.0 == usize::MAX {
+                    if h > 0.0 {
+                        return self.landing_on_facet(f, bary, h);
+                    }
+                    break;
+                }
+                let g = self.hull.ridge_neighbors[f as usize * w + low.0];
+                if g == NONE {
+                    break;
+                }
+                f = g;
             }
         }
         let mut x = [0.0; MAX_DIM];
-        let hull_points: Vec<f64> = self
-            .hull
-            .samples
-            .iter()
-            .flat_map(|&v| self.vertex(v).iter().copied())
-            .collect();
-        nearest_point_of_hull(&hull_points, z, &mut x[..k]);
+        nearest_point_of_hull(&self.hull.sample_coords, z, &mut x[..k]);
         let distance = (0..k).map(|c| (x[c] - z[c]).powi(2)).sum::<f64>().sqrt();
         let f = self.boundary_walk(&x[..k], exit);
         self.project_onto_facet(f as usize, &x[..k], &mut bary);
@@ -263,7 +328,8 @@ impl Complex {
     }
 }
 
-enum Walk {
+/// How a walk ended.
+pub(crate) enum Walk {
     Inside(u32, [f64; MAX_DIM + 1]),
     Exit(u32),
 }

@@ -10,6 +10,7 @@ mod complex;
 mod delaunay;
 mod error;
 mod exact;
+mod grid;
 mod locate;
 mod nearest;
 mod options;

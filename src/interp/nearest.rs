@@ -4,18 +4,20 @@
 //! unique and depends continuously on the pose, so its weights do too. Wolfe's method works on the hull
 //! vertices directly and finishes in a few iterations of `O(vertices × dim)`.
 
-/// Nearest point to `z` of the convex hull of `vertices` (each `z.len()` coordinates, row-major). Returns
-/// the point, written into `out`.
+/// Most points a support set can hold: one more than the largest dimension.
+const MAX_SUPPORT: usize = 9;
+
+/// Nearest point to `z` of the convex hull of `vertices` (each `z.len()` coordinates, row-major), written
+/// into `out`.
 pub(crate) fn nearest_point_of_hull(vertices: &[f64], z: &[f64], out: &mut [f64]) {
     let k = z.len();
     let n = vertices.len() / k;
     let p = |i: usize, c: usize| vertices[i * k + c] - z[c];
-    let norm2 = |i: usize| (0..k).map(|c| p(i, c) * p(i, c)).sum::<f64>();
     let mut scale = 0.0f64;
     let mut first = 0;
     let mut best = f64::INFINITY;
     for i in 0..n {
-        let d = norm2(i);
+        let d: f64 = (0..k).map(|c| p(i, c) * p(i, c)).sum();
         scale = scale.max(d);
         if d < best {
             best = d;
@@ -23,73 +25,80 @@ pub(crate) fn nearest_point_of_hull(vertices: &[f64], z: &[f64], out: &mut [f64]
         }
     }
     let tolerance = 1e-14 * scale.max(f64::MIN_POSITIVE);
-    let mut support: Vec<usize> = vec![first];
-    let mut lambda: Vec<f64> = vec![1.0];
-    let mut x: Vec<f64> = (0..k).map(|c| p(first, c)).collect();
+    let mut support = [0usize; MAX_SUPPORT];
+    let mut lambda = [0.0f64; MAX_SUPPORT];
+    let mut size = 1;
+    support[0] = first;
+    lambda[0] = 1.0;
+    let mut x = [0.0f64; MAX_SUPPORT];
+    for c in 0..k {
+        x[c] = p(first, c);
+    }
     for _ in 0..(20 * (k + 1) + 50) {
-        let xx: f64 = x.iter().map(|v| v * v).sum();
+        let xx: f64 = x[..k].iter().map(|v| v * v).sum();
         if xx <= tolerance {
             break;
         }
         let (mut j, mut lowest) = (usize::MAX, f64::INFINITY);
         for i in 0..n {
-            let dot: f64 = (0..k).map(|c| x[c] * p(i, c)).sum();
+            let row = &vertices[i * k..(i + 1) * k];
+            let mut dot = 0.0;
+            for c in 0..k {
+                dot += x[c] * (row[c] - z[c]);
+            }
             if dot < lowest {
                 lowest = dot;
                 j = i;
             }
         }
-        if j == usize::MAX || xx - lowest <= tolerance || support.contains(&j) || support.len() > k
-        {
+        if j == usize::MAX || xx - lowest <= tolerance || support[..size].contains(&j) || size > k {
             break;
         }
-        support.push(j);
-        lambda.push(0.0);
+        support[size] = j;
+        lambda[size] = 0.0;
+        size += 1;
         // Minor cycle: move towards the affine minimiser of the support until it lies inside its hull.
         loop {
-            let Some(mu) = affine_minimizer(&support, &p, k) else {
-                support.pop();
-                lambda.pop();
+            let Some(mu) = affine_minimizer(&support[..size], &p, k) else {
+                size -= 1;
                 break;
             };
-            if mu.iter().all(|&m| m > 1e-15) {
-                lambda = mu;
+            if mu[..size].iter().all(|&m| m > 1e-15) {
+                lambda[..size].copy_from_slice(&mu[..size]);
                 break;
             }
             let mut theta = 1.0f64;
-            for (l, m) in lambda.iter().zip(&mu) {
-                if *m <= 1e-15 && l - m > 0.0 {
+            for i in 0..size {
+                let (l, m) = (lambda[i], mu[i]);
+                if m <= 1e-15 && l - m > 0.0 {
                     theta = theta.min(l / (l - m));
                 }
             }
-            for (l, m) in lambda.iter_mut().zip(&mu) {
-                *l += theta * (m - *l);
+            for i in 0..size {
+                lambda[i] += theta * (mu[i] - lambda[i]);
             }
-            let mut i = 0;
-            while i < support.len() {
-                if lambda[i] <= 1e-15 {
-                    support.remove(i);
-                    lambda.remove(i);
-                } else {
-                    i += 1;
+            let mut kept = 0;
+            for i in 0..size {
+                if lambda[i] > 1e-15 {
+                    support[kept] = support[i];
+                    lambda[kept] = lambda[i];
+                    kept += 1;
                 }
             }
-            if support.is_empty() {
-                support.push(j);
-                lambda.push(1.0);
+            size = kept;
+            if size == 0 {
+                support[0] = j;
+                lambda[0] = 1.0;
+                size = 1;
             }
-            let total: f64 = lambda.iter().sum();
-            lambda.iter_mut().for_each(|l| *l /= total);
-            if support.len() == 1 {
+            let total: f64 = lambda[..size].iter().sum();
+            lambda[..size].iter_mut().for_each(|l| *l /= total);
+            if size == 1 {
                 break;
             }
         }
         for c in 0..k {
-            x[c] = support
-                .iter()
-                .zip(&lambda)
-                .map(|(&i, &l)| l * p(i, c))
-                .sum();
+            x[c] = (0..size).map(|i| lambda[i] * p(support[i], c)).sum();
         }
     }
     for c in 0..k {
@@ -102,57 +111,58 @@ fn affine_minimizer(
     support: &[usize],
     p: &impl Fn(usize, usize) -> f64,
     k: usize,
-) -> Option<Vec<f64>> {
+) -> Option<[f64; MAX_SUPPORT]> {
     let m = support.len();
+    let mut mu = [0.0f64; MAX_SUPPORT];
     if m == 1 {
-        return Some(vec![1.0]);
+        mu[0] = 1.0;
+        return Some(mu);
     }
     // y = P0 + sum_i a_i (P_i - P0); normal equations G a = -D^T P0.
     let base = support[0];
-    let d: Vec<Vec<f64>> = support[1..]
-        .iter()
-        .map(|&i| (0..k).map(|c| p(i, c) - p(base, c)).collect())
-        .collect();
     let r = m - 1;
-    let mut g = vec![0.0; r * (r + 1)];
+    let mut d = [[0.0f64; MAX_SUPPORT]; MAX_SUPPORT];
+    for (a, &i) in support[1..].iter().enumerate() {
+        for c in 0..k {
+            d[a][c] = p(i, c) - p(base, c);
+        }
+    }
+    let mut g = [[0.0f64; MAX_SUPPORT + 1]; MAX_SUPPORT];
     for a in 0..r {
         for b in 0..r {
-            g[a * (r + 1) + b] = d[a].iter().zip(&d[b]).map(|(x, y)| x * y).sum();
+            g[a][b] = (0..k).map(|c| d[a][c] * d[b][c]).sum();
         }
-        g[a * (r + 1) + r] = -(0..k).map(|c| d[a][c] * p(base, c)).sum::<f64>();
+        g[a][r] = -(0..k).map(|c| d[a][c] * p(base, c)).sum::<f64>();
     }
-    let diag_scale = (0..r).map(|a| g[a * (r + 1) + a]).fold(0.0f64, f64::max);
+    let diag_scale = (0..r).map(|a| g[a][a]).fold(0.0f64, f64::max);
     for col in 0..r {
         let mut piv = col;
         for row in col + 1..r {
-            if g[row * (r + 1) + col].abs() > g[piv * (r + 1) + col].abs() {
+            if g[row][col].abs() > g[piv][col].abs() {
                 piv = row;
             }
         }
-        if g[piv * (r + 1) + col].abs() <= 1e-13 * diag_scale {
+        if g[piv][col].abs() <= 1e-13 * diag_scale {
             return None;
         }
-        if piv != col {
-            for c in 0..=r {
-                g.swap(col * (r + 1) + c, piv * (r + 1) + c);
-            }
-        }
-        let pv = g[col * (r + 1) + col];
+        g.swap(col, piv);
+        let pivot = g[col];
         for row in 0..r {
             if row != col {
-                let f = g[row * (r + 1) + col] / pv;
+                let f = g[row][col] / pivot[col];
                 for c in col..=r {
-                    g[row * (r + 1) + c] -= f * g[col * (r + 1) + c];
+                    g[row][c] -= f * pivot[c];
                 }
             }
         }
     }
-    let a: Vec<f64> = (0..r)
-        .map(|i| g[i * (r + 1) + r] / g[i * (r + 1) + i])
-        .collect();
-    let mut mu = Vec::with_capacity(m);
-    mu.push(1.0 - a.iter().sum::<f64>());
-    mu.extend(a);
+    let mut total = 0.0;
+    for i in 0..r {
+        let a = g[i][r] / g[i][i];
+        mu[i + 1] = a;
+        total += a;
+    }
+    mu[0] = 1.0 - total;
     Some(mu)
 }
 

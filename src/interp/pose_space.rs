@@ -266,11 +266,47 @@ impl PoseSpace {
     }
 
     /// Weights of many poses (`dim` values each, row-major, in the DOFs' units) into `out`, one row per
-    /// pose. Queries reuse one walk, so poses in a sensible order (an animation, a sweep) are cheapest.
+    /// pose. Each query starts from the grid of start simplices unless the previous query's simplex
+    /// holds it, so both unrelated poses and ordered ones (an animation) are cheap; large batches use
+    /// every core. A pose with a non-finite value gets an empty row.
     pub fn weights_batch(&self, poses: &[f64], out: &mut BatchWeights) {
         out.clear();
-        let mut locator = Locator::default();
-        let mut u = vec![0.0; self.dim];
+        let count = poses.len() / self.dim;
+        let threads = std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .min(count / 1024)
+            .max(1);
+        if threads == 1 {
+            self.batch_into(&poses[..count * self.dim], out);
+            return;
+        }
+        let per = count.div_ceil(threads);
+        let parts: Vec<BatchWeights> = std::thread::scope(|scope| {
+            let handles: Vec<_> = poses[..count * self.dim]
+                .chunks(per * self.dim)
+                .map(|chunk| {
+                    scope.spawn(move || {
+                        let mut part = BatchWeights::default();
+                        part.clear();
+                        self.batch_into(chunk, &mut part);
+                        part
+                    })
+                })
+                .collect();
+            handles.into_iter().filter_map(|h| h.join().ok()).collect()
+        });
+        for part in parts {
+            let base = out.samples.len();
+            out.samples.extend_from_slice(&part.samples);
+            out.values.extend_from_slice(&part.values);
+            out.offsets
+                .extend(part.offsets[1..].iter().map(|o| o + base));
+        }
+    }
+
+    fn batch_into(&self, poses: &[f64], out: &mut BatchWeights) {
+        let mut locator = Locator::for_batch();
+        let mut u = [0.0; MAX_DIM];
         let mut row: Vec<(u32, f64)> = Vec::with_capacity(4 * (self.rank() + 1));
         for pose in poses.chunks_exact(self.dim) {
             row.clear();
@@ -278,7 +314,7 @@ impl PoseSpace {
                 for c in 0..self.dim {
                     u[c] = (pose[c] - self.lower[c]) / self.width[c];
                 }
-                self.accumulate(&u, &mut locator, &mut |s, w| row.push((s, w)));
+                self.accumulate(&u[..self.dim], &mut locator, &mut |s, w| row.push((s, w)));
             }
             push_row(&mut row, out);
         }
