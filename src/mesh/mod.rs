@@ -8,11 +8,16 @@
 //! The importer treats every file as hostile: the `gltf` crate only parses and validates the
 //! JSON, and all binary data goes through a bounds-checked reader. Bad input yields an
 //! [`ImportError`] naming the file and the place in it, never a panic.
+//!
+//! A [`ScenePose`] (shape weights and node transforms) says how an asset is posed, and
+//! [`deform`] is the CPU reference of the deformation the GPU renderer performs.
 
 mod accessor;
 mod animation;
 mod base64;
+mod bounds;
 mod buffers;
+pub mod deform;
 mod error;
 mod glb;
 mod gltf_import;
@@ -20,6 +25,7 @@ mod import_animation;
 mod import_mesh;
 mod import_scene;
 mod normals;
+mod pose;
 mod shapes;
 mod skeleton;
 mod topology;
@@ -28,9 +34,12 @@ mod transform;
 use glam::{Mat4, Vec3};
 
 pub use animation::{AnimatedProperty, Animation, AnimationChannel, ChannelValues, Interpolation};
+pub use bounds::Aabb;
+pub use deform::{DeformedPart, DeformedScene, deform};
 pub use error::{ImportError, ImportErrorKind};
 pub use gltf_import::{import_gltf, import_gltf_slice};
 pub use normals::area_weighted_normals;
+pub use pose::ScenePose;
 pub use shapes::ShapeInfo;
 pub use skeleton::{Node, Skin};
 pub use transform::Transform;
