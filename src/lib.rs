@@ -1,5 +1,6 @@
 //! posespace: a pose-space editor for character riggers.
 #![forbid(unsafe_code)]
 
+pub mod gpu;
 pub mod interp;
 pub mod mesh;
