@@ -1,10 +1,37 @@
-//! The GPU renderer (work in progress).
+//! The GPU deformer and renderer (wgpu): morph targets and linear-blend skinning in a
+//! compute pass, then a lit, depth-tested, multisampled render into offscreen textures.
+//!
+//! - [`Renderer`]: one per asset, on any device (the editor passes eframe's
+//!   `wgpu_render_state()` device and queue; tests and the CLI a [`GpuContext`]). Per
+//!   frame [`Renderer::set_pose`] then [`Renderer::render`]; the result is read back as an
+//!   image or shown by egui as a native texture.
+//! - [`render_png`]: one call from asset and pose to an image, for `posespace render`.
+//! - [`crate::mesh::deform`] is the CPU reference of the same deformation and the fallback
+//!   where no adapter exists; the tests hold the GPU to it.
+//!
+//! Data layout and the measurement behind it: [`gpu_data`]. Shaders: `shaders/morph.wgsl`
+//! (compute), `shaders/mesh.wgsl` and `shaders/skeleton.wgsl` (render, each prefixed with
+//! `shaders/frame.wgsl`).
 
+mod camera;
 mod context;
+mod deformer;
+mod device_util;
 mod error;
+pub mod gpu_data;
 mod options;
+mod passes;
+mod png;
+mod renderer;
+mod scene_data;
 mod targets;
+mod view;
 
+pub use camera::Camera;
 pub use context::{GpuContext, describe_adapter};
 pub use error::GpuError;
 pub use options::RendererOptions;
+pub use png::{render_image, render_png};
+pub use renderer::{Renderer, SceneStats};
+pub use targets::{COLOR_FORMAT, DEPTH_FORMAT, MAX_PIXELS, validate_size};
+pub use view::ViewOptions;

@@ -1,0 +1,173 @@
+//! The renderer: one per mesh asset, long-lived, drawing into its own textures.
+
+use image::RgbaImage;
+
+use super::camera::Camera;
+use super::deformer::Deformer;
+use super::device_util::scoped;
+use super::passes::MeshPasses;
+use super::scene_data::SceneData;
+use super::targets::RenderTargets;
+use super::view::ViewOptions;
+use super::{GpuError, RendererOptions};
+use crate::mesh::{DeformedScene, MeshAsset, ScenePose};
+
+/// Deforms and draws one [`MeshAsset`] offscreen, on a device it does not own.
+///
+/// Per frame: [`Renderer::set_pose`] (uploads shape weights and joint matrices and runs the
+/// compute pass), then [`Renderer::render`] (draws into the renderer's colour texture). The
+/// texture is then read back ([`Renderer::read_image`], for tests and the CLI) or shown by
+/// egui: register [`Renderer::color_view`] once with
+/// `egui_wgpu::Renderer::register_native_texture` and, whenever
+/// [`Renderer::target_generation`] changes (after a resize), re-point the id with
+/// `update_egui_texture_from_wgpu_texture`.
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    deformer: Deformer,
+    passes: MeshPasses,
+    targets: RenderTargets,
+    options: RendererOptions,
+}
+
+impl Renderer {
+    /// Uploads `asset` and builds the pipelines, with `width` × `height` targets.
+    ///
+    /// Errors: [`GpuError::InvalidSize`] for a bad size, [`GpuError::TooLarge`] or
+    /// [`GpuError::Unsupported`] for an asset beyond the device's limits or a device without
+    /// what the renderer needs, [`GpuError::Device`] for anything the device rejects.
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        asset: &MeshAsset,
+        options: RendererOptions,
+        [width, height]: [u32; 2],
+    ) -> Result<Self, GpuError> {
+        if !matches!(options.sample_count, 1 | 4) {
+            return Err(GpuError::Unsupported(format!(
+                "sample count {} (use 1 or 4)",
+                options.sample_count
+            )));
+        }
+        let data = SceneData::build(asset)?;
+        scoped(device, "creating the renderer", || {
+            let targets = RenderTargets::new(device, width, height, options.sample_count)?;
+            let passes = MeshPasses::new(device, &data, options.sample_count)?;
+            let deformer = Deformer::new(device, queue, asset, data)?;
+            Ok(Self {
+                device: device.clone(),
+                queue: queue.clone(),
+                deformer,
+                passes,
+                targets,
+                options,
+            })
+        })
+    }
+
+    /// The options it was built with.
+    pub fn options(&self) -> RendererOptions {
+        self.options
+    }
+
+    /// Poses the asset: uploads `pose` and runs the morph and skinning compute pass. The
+    /// work is submitted, not waited for.
+    pub fn set_pose(&mut self, pose: &ScenePose) -> Result<(), GpuError> {
+        let world = self.deformer.set_pose(pose)?;
+        self.passes.update_skeleton(&self.queue, &world);
+        Ok(())
+    }
+
+    /// Draws the posed asset into the colour texture (submitted, not waited for).
+    pub fn render(&mut self, camera: &Camera, view: &ViewOptions) -> Result<(), GpuError> {
+        scoped(&self.device, "render", || {
+            let mut encoder = self
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("render"),
+                });
+            self.passes.encode(
+                &self.queue,
+                &mut encoder,
+                &self.targets,
+                self.deformer.buffers(),
+                camera,
+                view,
+            );
+            self.queue.submit([encoder.finish()]);
+            Ok(())
+        })
+    }
+
+    /// Resizes the targets (no-op at the same size). Errors with
+    /// [`GpuError::InvalidSize`] for a zero side, a side beyond the device's limit or more
+    /// than [`super::MAX_PIXELS`] pixels; the old targets are kept then.
+    pub fn resize(&mut self, width: u32, height: u32) -> Result<(), GpuError> {
+        self.targets.resize(&self.device, width, height)
+    }
+
+    /// The targets' width and height in pixels.
+    pub fn size(&self) -> [u32; 2] {
+        self.targets.size()
+    }
+
+    /// The colour texture's view (`Rgba8Unorm`, sRGB-encoded values): what egui displays.
+    pub fn color_view(&self) -> &wgpu::TextureView {
+        self.targets.color_view()
+    }
+
+    /// Changes whenever the colour texture is recreated, so an egui texture id registered
+    /// for [`Renderer::color_view`] must be updated.
+    pub fn target_generation(&self) -> u64 {
+        self.targets.generation()
+    }
+
+    /// Waits for the last render and returns it as an sRGB image.
+    pub fn read_image(&self) -> Result<RgbaImage, GpuError> {
+        self.targets.read_image(&self.device, &self.queue)
+    }
+
+    /// Waits for the last [`Renderer::set_pose`] and returns the deformed vertices, in the
+    /// form of [`crate::mesh::deform`]'s output (world space, per part).
+    pub fn read_deformed(&self) -> Result<DeformedScene, GpuError> {
+        self.deformer.read_deformed()
+    }
+
+    /// Blocks until all submitted work is done (for benchmarks and tests).
+    pub fn wait(&self) -> Result<(), GpuError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| GpuError::Readback(e.to_string()))
+    }
+
+    /// Statistics of the uploaded scene.
+    pub fn stats(&self) -> SceneStats {
+        let data = self.deformer.data();
+        SceneStats {
+            vertices: data.parts.iter().map(|p| p.vertex_count as usize).sum(),
+            parts: data.parts.len(),
+            shapes: data.shapes.len(),
+            morph_entries: data.shapes.iter().map(|s| s.count as usize).sum(),
+            palette: data.palette_len,
+            joints: data.joints.len(),
+        }
+    }
+}
+
+/// Sizes of what a [`Renderer`] holds, for status bars and benchmarks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SceneStats {
+    /// Vertices over all parts.
+    pub vertices: usize,
+    /// Parts (instance × primitive).
+    pub parts: usize,
+    /// Shapes.
+    pub shapes: usize,
+    /// Nonzero morph entries over all shapes.
+    pub morph_entries: usize,
+    /// Joint palette slots.
+    pub palette: usize,
+    /// Skeleton joints.
+    pub joints: usize,
+}
