@@ -1,6 +1,8 @@
 //! Shared helpers of the GPU tests: the device, the shared models, random poses.
 #![allow(dead_code, clippy::print_stderr)]
 
+pub mod golden;
+
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
@@ -135,4 +137,27 @@ pub fn max_errors(cpu: &DeformedScene, gpu: &DeformedScene) -> (f32, f32, f32) {
         }
     }
     (dp / scale, dn, dd / scale)
+}
+
+/// Side of golden images: small enough to commit, big enough to see a face.
+pub const GOLDEN_SIZE: u32 = 256;
+
+/// Renders a golden image: [`GOLDEN_SIZE`]², the context's best options (4× MSAA on
+/// lavapipe). The one function every golden test (and the project's demo character) uses.
+pub fn golden_render(
+    context: &GpuContext,
+    asset: &MeshAsset,
+    pose: &ScenePose,
+    camera: &posespace::gpu::Camera,
+    view: &posespace::gpu::ViewOptions,
+) -> image::RgbaImage {
+    posespace::gpu::render_image(
+        context,
+        asset,
+        pose,
+        camera,
+        [GOLDEN_SIZE, GOLDEN_SIZE],
+        view,
+    )
+    .unwrap()
 }
