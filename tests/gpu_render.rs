@@ -7,7 +7,7 @@ mod support;
 
 use glam::{Quat, Vec2};
 use image::RgbaImage;
-use posespace::gpu::{Camera, GpuContext, Renderer, RendererOptions, ViewOptions};
+use posespace::gpu::{Camera, DeformPath, GpuContext, Renderer, RendererOptions, ViewOptions};
 use posespace::mesh::deform::part_primitive;
 use posespace::mesh::{DeformedScene, MeshAsset, ScenePose, deform};
 use support::{context, load};
@@ -200,7 +200,10 @@ fn msaa_and_single_sample_agree_away_from_edges() {
     let view = ViewOptions::default();
     let mut images = Vec::new();
     for sample_count in [1, 4] {
-        let options = RendererOptions { sample_count };
+        let options = RendererOptions {
+            sample_count,
+            ..RendererOptions::default()
+        };
         let mut renderer =
             Renderer::new(&context.device, &context.queue, &asset, options, SIZE).unwrap();
         images.push(render(&mut renderer, &pose, &camera, &view));
@@ -247,4 +250,43 @@ fn background_is_srgb_encoded() {
         p[0].abs_diff(124) <= 1 && p[1].abs_diff(188) <= 1 && p[2] == 0 && p[3] == 255,
         "{p:?}"
     );
+}
+
+#[test]
+fn cpu_and_gpu_deform_paths_render_alike() {
+    let Some(context) = context() else { return };
+    let Some(asset) = load("RobotExpressive/RobotExpressive.glb") else {
+        return;
+    };
+    let mut pose = ScenePose::rest(&asset);
+    assert!(pose.set_weight_by_name(&asset, "Head/Sad", 0.9));
+    let camera = Camera::framing(
+        &deform(&asset, &pose).bounds().unwrap(),
+        SIZE[0] as f32 / SIZE[1] as f32,
+    );
+    let view = ViewOptions {
+        heatmap: true,
+        wireframe: true,
+        ..ViewOptions::default()
+    };
+    let mut images = Vec::new();
+    for path in [DeformPath::Gpu, DeformPath::Cpu] {
+        let options = RendererOptions {
+            deform: path,
+            ..context.renderer_options()
+        };
+        let mut renderer =
+            Renderer::new(&context.device, &context.queue, &asset, options, SIZE).unwrap();
+        assert_eq!(renderer.deform_path(), path);
+        images.push(render(&mut renderer, &pose, &camera, &view));
+        let (dp, dn, dd) =
+            support::max_errors(&deform(&asset, &pose), &renderer.read_deformed().unwrap());
+        assert!(
+            dp <= 1e-5 && dn <= 1e-5 && dd <= 1e-5,
+            "{path:?}: {dp} {dn} {dd}"
+        );
+    }
+    let difference = support::golden::compare(&images[0], &images[1]);
+    eprintln!("GPU vs CPU deform path: {difference:?}");
+    assert!(difference.acceptable(), "{difference:?}");
 }

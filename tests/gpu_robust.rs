@@ -6,7 +6,9 @@
 mod support;
 
 use glam::Vec3;
-use posespace::gpu::{Camera, GpuError, MAX_PIXELS, Renderer, RendererOptions, ViewOptions};
+use posespace::gpu::{
+    Camera, DeformPath, GpuError, MAX_PIXELS, Renderer, RendererOptions, ViewOptions,
+};
 use posespace::mesh::{
     Mesh, MeshAsset, MeshInstance, Node, Primitive, ScenePose, Transform, deform,
 };
@@ -177,7 +179,10 @@ fn unsupported_options_are_errors() {
             &context.device,
             &context.queue,
             &MeshAsset::default(),
-            RendererOptions { sample_count },
+            RendererOptions {
+                sample_count,
+                ..RendererOptions::default()
+            },
             [8, 8],
         );
         assert!(
@@ -268,13 +273,14 @@ fn works_on_a_device_with_eframes_limits() {
     }))
     .unwrap();
     let options = RendererOptions::for_adapter(adapter, &device);
-    let result = Renderer::new(&device, &queue, &asset, options, [64, 64]);
-    if adapter.get_info().backend == wgpu::Backend::Gl {
-        // WebGL2 limits allow no storage buffers: refused, not a panic.
-        assert!(matches!(result, Err(GpuError::Unsupported(_))));
-        return;
-    }
-    let mut renderer = result.unwrap();
+    let mut renderer = Renderer::new(&device, &queue, &asset, options, [64, 64]).unwrap();
+    // WebGL2 limits (eframe on GL) allow no storage buffers: the CPU path takes over.
+    let expected = if adapter.get_info().backend == wgpu::Backend::Gl {
+        DeformPath::Cpu
+    } else {
+        DeformPath::Gpu
+    };
+    assert_eq!(renderer.deform_path(), expected);
     let pose = ScenePose::rest(&asset);
     renderer.set_pose(&pose).unwrap();
     renderer

@@ -6,15 +6,19 @@
 //!   frame [`Renderer::set_pose`] then [`Renderer::render`]; the result is read back as an
 //!   image or shown by egui as a native texture.
 //! - [`render_png`]: one call from asset and pose to an image, for `posespace render`.
-//! - [`crate::mesh::deform`] is the CPU reference of the same deformation and the fallback
-//!   where no adapter exists; the tests hold the GPU to it.
+//! - [`crate::mesh::deform()`] is the CPU reference of the same deformation and the fallback
+//!   where no adapter exists; the tests hold the GPU to it. On a device whose limits allow
+//!   no compute pass (eframe asks for WebGL2 limits on the GL backend) the renderer deforms
+//!   with it and uploads the result ([`DeformPath`]); drawing is the same.
 //!
 //! Data layout and the measurement behind it: [`gpu_data`]. Shaders: `shaders/morph.wgsl`
 //! (compute), `shaders/mesh.wgsl` and `shaders/skeleton.wgsl` (render, each prefixed with
 //! `shaders/frame.wgsl`).
 
 mod camera;
+mod compute_deformer;
 mod context;
+mod cpu_deformer;
 mod deformer;
 mod device_util;
 mod error;
@@ -30,7 +34,7 @@ mod view;
 pub use camera::Camera;
 pub use context::{GpuContext, describe_adapter};
 pub use error::GpuError;
-pub use options::RendererOptions;
+pub use options::{DeformPath, RendererOptions};
 pub use png::{render_image, render_png};
 pub use renderer::{Renderer, SceneStats};
 pub use targets::{COLOR_FORMAT, DEPTH_FORMAT, MAX_PIXELS, validate_size};

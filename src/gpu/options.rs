@@ -2,17 +2,36 @@
 
 use super::targets::{COLOR_FORMAT, DEPTH_FORMAT};
 
+/// Where the mesh is deformed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DeformPath {
+    /// In a compute pass where the device's limits allow one, else on the CPU.
+    #[default]
+    Auto,
+    /// In a compute pass (an error where the device cannot).
+    Gpu,
+    /// On the CPU ([`crate::mesh::deform()`]), uploaded every frame: for devices without
+    /// compute (eframe on GL asks for WebGL2 limits, which allow no storage buffers).
+    Cpu,
+}
+
 /// Settings fixed for a renderer's lifetime.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RendererOptions {
-    /// Multisample count of the colour and depth targets: 1 (off) or 4.
+    /// Multisample count of the colour and depth targets: 1 (off) or 4. Use
+    /// [`RendererOptions::for_adapter`] to get 4 where the adapter supports it.
     pub sample_count: u32,
+    /// Where to deform.
+    pub deform: DeformPath,
 }
 
 impl Default for RendererOptions {
-    /// No multisampling: valid on every device.
+    /// No multisampling (valid on every device), deformation where the device allows.
     fn default() -> Self {
-        Self { sample_count: 1 }
+        Self {
+            sample_count: 1,
+            deform: DeformPath::Auto,
+        }
     }
 }
 
@@ -47,6 +66,7 @@ impl RendererOptions {
             && depth.flags.sample_count_supported(4);
         Self {
             sample_count: if msaa { 4 } else { 1 },
+            deform: DeformPath::Auto,
         }
     }
 }

@@ -9,7 +9,7 @@ use super::passes::MeshPasses;
 use super::scene_data::SceneData;
 use super::targets::RenderTargets;
 use super::view::ViewOptions;
-use super::{GpuError, RendererOptions};
+use super::{DeformPath, GpuError, RendererOptions};
 use crate::mesh::{DeformedScene, MeshAsset, ScenePose};
 
 /// Deforms and draws one [`MeshAsset`] offscreen, on a device it does not own.
@@ -53,7 +53,7 @@ impl Renderer {
         scoped(device, "creating the renderer", || {
             let targets = RenderTargets::new(device, width, height, options.sample_count)?;
             let passes = MeshPasses::new(device, &data, options.sample_count)?;
-            let deformer = Deformer::new(device, queue, asset, data)?;
+            let deformer = Deformer::new(device, queue, asset, data, options.deform)?;
             Ok(Self {
                 device: device.clone(),
                 queue: queue.clone(),
@@ -70,10 +70,16 @@ impl Renderer {
         self.options
     }
 
+    /// Where the mesh is deformed: [`DeformPath::Gpu`] or [`DeformPath::Cpu`] (what
+    /// [`DeformPath::Auto`] chose), for the status bar.
+    pub fn deform_path(&self) -> DeformPath {
+        self.deformer.path()
+    }
+
     /// Poses the asset: uploads `pose` and runs the morph and skinning compute pass. The
     /// work is submitted, not waited for.
     pub fn set_pose(&mut self, pose: &ScenePose) -> Result<(), GpuError> {
-        let world = self.deformer.set_pose(pose)?;
+        let world = self.deformer.set_pose(&self.device, &self.queue, pose)?;
         self.passes.update_skeleton(&self.queue, &world);
         Ok(())
     }
@@ -128,9 +134,9 @@ impl Renderer {
     }
 
     /// Waits for the last [`Renderer::set_pose`] and returns the deformed vertices, in the
-    /// form of [`crate::mesh::deform`]'s output (world space, per part).
+    /// form of [`crate::mesh::deform()`]'s output (world space, per part).
     pub fn read_deformed(&self) -> Result<DeformedScene, GpuError> {
-        self.deformer.read_deformed()
+        self.deformer.read_deformed(&self.device, &self.queue)
     }
 
     /// Blocks until all submitted work is done (for benchmarks and tests).

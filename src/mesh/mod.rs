@@ -10,7 +10,7 @@
 //! [`ImportError`] naming the file and the place in it, never a panic.
 //!
 //! A [`ScenePose`] (shape weights and node transforms) says how an asset is posed, and
-//! [`deform`] is the CPU reference of the deformation the GPU renderer performs.
+//! [`deform()`] is the CPU reference of the deformation the GPU renderer performs.
 
 mod accessor;
 mod animation;

@@ -5,7 +5,7 @@ use super::{Animation, MeshAsset, Transform};
 /// One pose of a whole [`MeshAsset`]: a weight per shape and a local transform per node.
 ///
 /// This is the single notion of "pose" shared by the CPU reference deformer
-/// ([`crate::mesh::deform`]) and the GPU renderer, so both can be fed exactly the same thing
+/// ([`crate::mesh::deform()`]) and the GPU renderer, so both can be fed exactly the same thing
 /// and compared. Lists that are too short are tolerated: a missing weight counts as 0 and a
 /// missing local transform as the node's rest transform (as in
 /// [`MeshAsset::world_from_local`]); extra entries are ignored.
