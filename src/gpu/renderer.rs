@@ -31,7 +31,8 @@ pub struct Renderer {
 }
 
 impl Renderer {
-    /// Uploads `asset` and builds the pipelines, with `width` × `height` targets.
+    /// Uploads `asset` and builds the pipelines, with `width` × `height` targets, and poses
+    /// the asset at rest ([`ScenePose::rest`]).
     ///
     /// Errors: [`GpuError::InvalidSize`] for a bad size, [`GpuError::TooLarge`] or
     /// [`GpuError::Unsupported`] for an asset beyond the device's limits or a device without
@@ -62,6 +63,11 @@ impl Renderer {
                 targets,
                 options,
             })
+        })
+        .and_then(|mut renderer| {
+            // So that a render before the first `set_pose` shows the asset at rest.
+            renderer.set_pose(&ScenePose::rest(asset))?;
+            Ok(renderer)
         })
     }
 

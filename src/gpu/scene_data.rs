@@ -182,6 +182,7 @@ impl SceneData {
                     weights,
                 });
             }
+            u32::try_from(self.rest.len()).map_err(|_| too_many("vertices"))?;
             let color = pack_color(primitive.base_color);
             self.colors.extend(std::iter::repeat_n(color, count));
             for &index in &primitive.indices {
@@ -191,7 +192,6 @@ impl SceneData {
                     self.triangles.push(first_vertex);
                 }
             }
-            u32::try_from(self.rest.len()).map_err(|_| too_many("vertices"))?;
             u32::try_from(self.triangles.len()).map_err(|_| too_many("indices"))?;
             self.parts.push(PartSpan {
                 part,
