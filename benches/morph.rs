@@ -27,7 +27,7 @@ use std::time::{Duration, Instant};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Mat4, Quat, Vec3};
 use posespace::gpu::gpu_data::{DeformedVertex, MorphDelta, MorphSum, NormalDelta, RestVertex};
-use posespace::gpu::{Camera, GpuContext, Renderer, ViewOptions};
+use posespace::gpu::{Camera, GpuContext, Renderer, RendererOptions, ViewOptions};
 use posespace::mesh::{
     Mesh, MeshAsset, MeshInstance, MorphTarget, Node, Primitive, ScenePose, Skin, SkinAttributes,
     Transform, area_weighted_normals, deform,
@@ -287,6 +287,42 @@ fn benches(c: &mut Criterion) {
     }
     group.finish();
     summary(&setup, &mut renderer);
+    frame_summary(&setup, context, &camera, &view);
+}
+
+/// Where a frame's time goes: `set_pose` alone, and whole frames with and without MSAA.
+fn frame_summary(setup: &Setup, context: &GpuContext, camera: &Camera, view: &ViewOptions) {
+    let pose = pose(&setup.asset, 4);
+    println!();
+    println!(
+        "frame at {}x{}, 4 active shapes (fastest of 5):",
+        FRAME[0], FRAME[1]
+    );
+    for sample_count in [1, 4] {
+        let options = RendererOptions {
+            sample_count,
+            ..context.renderer_options()
+        };
+        let Ok(mut renderer) = Renderer::new(
+            &context.device,
+            &context.queue,
+            &setup.asset,
+            options,
+            FRAME,
+        ) else {
+            println!("  {sample_count}x MSAA: unsupported");
+            continue;
+        };
+        let time = fastest(5, || {
+            renderer.set_pose(&pose).unwrap();
+            renderer.render(camera, view).unwrap();
+            renderer.wait().unwrap();
+        });
+        println!(
+            "  {sample_count}x MSAA: {:.1} ms per frame",
+            time.as_secs_f64() * 1e3
+        );
+    }
 }
 
 /// Fastest of `runs` calls of `f`.

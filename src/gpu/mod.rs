@@ -25,9 +25,11 @@ mod error;
 pub mod gpu_data;
 mod options;
 mod passes;
+mod pipelines;
 mod png;
 mod renderer;
 mod scene_data;
+mod skeleton_overlay;
 mod targets;
 mod view;
 
