@@ -2,8 +2,8 @@
 //! lavapipe on the project's machines), on a synthetic character-sized mesh.
 //!
 //! Mesh: a 317 × 317 wavy sheet (100,489 vertices, 200k triangles) skinned to a chain of
-//! 32 joints (four influences per vertex), with 64 shapes each moving a random 10% of the
-//! vertices (position and normal deltas). Poses: every joint bent a little, and 4 (then
+//! 32 joints (four influences per vertex), with 64 shapes each a smooth bump over a random
+//! disc covering 10% of the vertices (position and normal deltas). Poses: every joint bent a little, and 4 (then
 //! all 64) shapes at weight 0.5.
 //!
 //! Benchmarks (criterion, throughput in vertices):
@@ -13,7 +13,9 @@
 //!   waiting, no read-back.
 //!
 //! Afterwards a summary compares each GPU `set_pose` with the memory-bandwidth bound of the
-//! bytes it touches, using this machine's bandwidth measured by a 256 MiB memcpy.
+//! bytes it touches, using this machine's bandwidth measured by a 256 MiB memcpy, and
+//! times whole frames with and without MSAA. `POSESPACE_BENCH_SUMMARY_ONLY=1` prints only
+//! the summary (quick, and less exposed to a busy machine: it reports fastest runs).
 #![allow(
     clippy::print_stdout,
     clippy::unwrap_used,
@@ -85,14 +87,27 @@ fn synthetic_asset() -> MeshAsset {
             (slots, raw.map(|w| w / sum))
         })
         .unzip();
+    // Each shape is a smooth bump over a disc covering TOUCHED of the sheet, as a
+    // corrective acts on a region; its normal deltas tilt the normals along the slope.
+    let radius = (4.0 * TOUCHED / std::f32::consts::PI).sqrt();
     let targets = (0..SHAPES)
         .map(|_| {
+            let center = Vec3::new(
+                (rng.unit() * 2.0 - 1.0) * (1.0 - radius),
+                0.0,
+                (rng.unit() * 2.0 - 1.0) * (1.0 - radius),
+            );
             let mut position_deltas = vec![Vec3::ZERO; positions.len()];
             let mut normal_deltas = vec![Vec3::ZERO; positions.len()];
-            for v in 0..positions.len() {
-                if rng.unit() < TOUCHED {
-                    position_deltas[v] = Vec3::new(0.0, rng.unit() * 0.05, 0.0);
-                    normal_deltas[v] = Vec3::new(rng.unit() - 0.5, 0.0, 0.0) * 0.1;
+            for (v, p) in positions.iter().enumerate() {
+                let offset = Vec3::new(p.x - center.x, 0.0, p.z - center.z);
+                let t = offset.length() / radius;
+                if t < 1.0 {
+                    let falloff = 1.0 - t * t;
+                    position_deltas[v] = Vec3::new(0.0, 0.08 * falloff * falloff, 0.0);
+                    // Normal of the bump: minus its gradient in x and z.
+                    let slope = 0.08 * 4.0 * falloff / (radius * radius);
+                    normal_deltas[v] = offset * slope;
                 }
             }
             MorphTarget {
@@ -175,11 +190,16 @@ fn pose(asset: &MeshAsset, active: usize) -> ScenePose {
 }
 
 /// Bytes a GPU `set_pose` reads and writes in device memory: per vertex the rest vertex,
-/// the morph sum (read and cleared) and the deformed vertex; per active entry its deltas
-/// and a read-modify-write of the sum. (The 32-matrix palette stays in cache.)
-fn gpu_bytes(vertices: usize, entries: usize) -> usize {
-    let per_vertex =
-        size_of::<RestVertex>() + 2 * size_of::<MorphSum>() + size_of::<DeformedVertex>();
+/// the morph sum (read and cleared, when any shape is active) and the deformed vertex; per
+/// active entry its deltas and a read-modify-write of the sum. (The 33-matrix palette stays
+/// in cache.)
+fn gpu_bytes(vertices: usize, entries: usize, morphing: bool) -> usize {
+    let sums = if morphing {
+        2 * size_of::<MorphSum>()
+    } else {
+        0
+    };
+    let per_vertex = size_of::<RestVertex>() + sums + size_of::<DeformedVertex>();
     let per_entry = size_of::<MorphDelta>() + size_of::<NormalDelta>() + 2 * size_of::<MorphSum>();
     vertices * per_vertex + entries * per_entry
 }
@@ -237,6 +257,19 @@ fn renderer(setup: &Setup, context: &GpuContext) -> Renderer {
 
 fn benches(c: &mut Criterion) {
     let setup = setup();
+    if std::env::var("POSESPACE_BENCH_SUMMARY_ONLY").is_ok_and(|v| v == "1") {
+        if let Some(context) = &setup.context {
+            let mut renderer = renderer(&setup, context);
+            summary(&setup, &mut renderer);
+            frame_summary(
+                &setup,
+                context,
+                &frame_camera(&setup),
+                &ViewOptions::default(),
+            );
+        }
+        return;
+    }
     let vertices = setup.asset.meshes[0].primitives[0].vertex_count() as u64;
     let mut group = c.benchmark_group("cpu_deform");
     group.throughput(Throughput::Elements(vertices));
@@ -251,15 +284,7 @@ fn benches(c: &mut Criterion) {
         return;
     };
     let mut renderer = renderer(&setup, context);
-    let camera = Camera {
-        pitch: 0.6,
-        ..Camera::framing(
-            &deform(&setup.asset, &pose(&setup.asset, 0))
-                .bounds()
-                .unwrap(),
-            FRAME[0] as f32 / FRAME[1] as f32,
-        )
-    };
+    let camera = frame_camera(&setup);
     let view = ViewOptions::default();
     let mut group = c.benchmark_group("gpu_set_pose");
     group.throughput(Throughput::Elements(vertices));
@@ -325,6 +350,19 @@ fn frame_summary(setup: &Setup, context: &GpuContext, camera: &Camera, view: &Vi
     }
 }
 
+/// Looking down at the sheet from 0.6 rad above the horizon.
+fn frame_camera(setup: &Setup) -> Camera {
+    Camera {
+        pitch: 0.6,
+        ..Camera::framing(
+            &deform(&setup.asset, &pose(&setup.asset, 0))
+                .bounds()
+                .unwrap(),
+            FRAME[0] as f32 / FRAME[1] as f32,
+        )
+    }
+}
+
 /// Fastest of `runs` calls of `f`.
 fn fastest(runs: usize, mut f: impl FnMut()) -> Duration {
     f();
@@ -350,27 +388,37 @@ fn summary(setup: &Setup, renderer: &mut Renderer) {
         "mesh: {} vertices, {} shapes, {} nonzero deltas",
         stats.vertices, stats.shapes, stats.morph_entries
     );
+    // Interleaved rounds, fastest run of each: the least disturbed estimate on a shared
+    // machine.
+    let actives = [0, 4, 16, 64];
+    let poses: Vec<ScenePose> = actives.iter().map(|&a| pose(&setup.asset, a)).collect();
+    let mut best = vec![Duration::MAX; actives.len()];
+    for _round in 0..8 {
+        for (k, pose) in poses.iter().enumerate() {
+            let time = fastest(4, || {
+                renderer.set_pose(pose).unwrap();
+                renderer.wait().unwrap();
+            });
+            best[k] = best[k].min(time);
+        }
+    }
     println!("active  set_pose   Mvert/s   bytes touched  bound      of bound");
-    for active in ACTIVE {
-        let pose = pose(&setup.asset, active);
-        let time = fastest(20, || {
-            renderer.set_pose(&pose).unwrap();
-            renderer.wait().unwrap();
-        });
-        let targets = &setup.asset.meshes[0].primitives[0].targets;
+    let targets = &setup.asset.meshes[0].primitives[0].targets;
+    for (k, &active) in actives.iter().enumerate() {
         let entries: usize = (0..SHAPES)
-            .filter(|&s| pose.weight(s) != 0.0)
+            .filter(|&s| poses[k].weight(s) != 0.0)
             .map(|s| targets[s].nonzero_vertices())
             .sum();
-        let bytes = gpu_bytes(stats.vertices, entries);
+        let bytes = gpu_bytes(stats.vertices, entries, active > 0);
         let bound = bytes as f64 / bandwidth;
+        let time = best[k].as_secs_f64();
         println!(
             "{active:>6}  {:>7.2} ms  {:>7.1}  {:>9.1} MB  {:>6.2} ms  {:>6.1}%",
-            time.as_secs_f64() * 1e3,
-            stats.vertices as f64 / time.as_secs_f64() / 1e6,
+            time * 1e3,
+            stats.vertices as f64 / time / 1e6,
             bytes as f64 / 1e6,
             bound * 1e3,
-            100.0 * bound / time.as_secs_f64()
+            100.0 * bound / time
         );
     }
 }
