@@ -33,6 +33,11 @@
 //! ~30 simultaneously active shapes, while simplicial interpolation activates at most d+1
 //! example poses per region, so a rigger's frame has a handful. Per-shape lists it is.
 //!
+//! Per frame the CPU uploads two small things: the joint palette (`mat4` per slot: every
+//! skin's joint matrices and every rigid instance's node matrix) and the weight list, which
+//! is the [`MorphDispatch`] slots of the active shapes (one 16-byte entry per active shape at
+//! the device's uniform offset alignment), so an inactive shape is not even uploaded.
+//!
 //! Rigid parts are skinned too: their vertices name their node's palette slot with weight
 //! 1, so one kernel handles every part. Palette slot 0 is always the identity (where joint
 //! slots that point outside their skin land, as in the CPU reference).
