@@ -88,10 +88,16 @@ fn fox_animation_matches_cpu() {
         return;
     };
     assert!(!asset.animations.is_empty());
+    // A clip sampled at a random time; every other case also perturbed on top.
     check(&asset, "Fox", |rng| {
         let clip = &asset.animations[(rng.next_u64() % asset.animations.len() as u64) as usize];
         let t = rng.range(0.0, clip.duration().max(1e-3));
-        ScenePose::from_animation(&asset, clip, t)
+        let sampled = ScenePose::from_animation(&asset, clip, t);
+        if rng.unit() < 0.5 {
+            sampled
+        } else {
+            random_pose(&asset, &sampled, rng)
+        }
     });
 }
 
