@@ -2,6 +2,7 @@
 #![forbid(unsafe_code)]
 
 pub mod cli;
+pub mod gpu;
 pub mod interp;
 pub mod mesh;
 pub mod rig;
