@@ -365,3 +365,28 @@ fn reference_has_no_kinks_along_dof_paths() {
         assert!(coarse / fine > 3.4, "{to:?}: {coarse} / {fine}");
     }
 }
+
+#[test]
+fn the_committed_demo_project_is_what_the_generator_writes() {
+    let text = posespace::rig::builtin::generate_demo_project().to_json();
+    let path = committed_path().with_file_name("demo_arm.project.json");
+    if std::env::var_os("POSESPACE_UPDATE_DEMO").is_some_and(|v| v == "1") {
+        std::fs::write(&path, &text).unwrap();
+        return;
+    }
+    let committed = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        committed == text,
+        "{} differs from the generator's output; regenerate with POSESPACE_UPDATE_DEMO=1 cargo test --test demo",
+        path.display()
+    );
+    // The embedded demo loads and agrees with the mesh.
+    let demo = posespace::rig::builtin::demo_project().unwrap();
+    assert_eq!(demo.project.regions[0].name, "arm");
+    let dofs: Vec<&str> = demo.project.regions[0]
+        .dofs
+        .iter()
+        .map(|d| d.name.as_str())
+        .collect();
+    assert_eq!(dofs, ["shoulder_abduct", "shoulder_flex", "elbow_flex"]);
+}

@@ -1,7 +1,20 @@
 //! The rig model: regions, DOFs, poses, shape assignments, the project file and its validation.
 
+pub mod builtin;
 pub mod dof;
+pub mod evaluate;
+pub mod file;
+pub mod posing;
+pub mod project;
 pub mod region;
+pub mod validate;
 
 pub use dof::{Channel, RotationOrder, channel_from_rotation, rotation_from_channels, swing_twist};
+pub use evaluate::{RegionError, RegionSpace, RigEvaluator, normalisation_ranges, rest_pose};
+pub use file::{
+    LoadedProject, ProjectError, load_project, parse_project, read_project, save_project,
+};
+pub use posing::{dof_values, linked_dofs, pose_locals};
+pub use project::{FORMAT, Project, VERSION, migrate};
 pub use region::{Dof, ExtrapolationSetting, Pose, Region, RegionSettings};
+pub use validate::{Problem, validate};

@@ -1,0 +1,259 @@
+//! Reading and writing project files: located errors on load, and saves that never lose work.
+
+use super::project::{MigrationError, Project, ProjectDocument, VERSION, migrate};
+use super::validate::{Problem, validate};
+use crate::mesh::MeshAsset;
+use std::fmt;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Why a project could not be loaded or saved. Every variant names the file.
+#[derive(Debug, Error)]
+pub enum ProjectError {
+    /// The file could not be read.
+    #[error("{path}: cannot read the project: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The file is not valid JSON.
+    #[error("{path}:{line}:{column}: {message}")]
+    Syntax {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What the JSON parser said.
+        message: String,
+    },
+    /// The JSON is not a posespace project, or from a newer posespace.
+    #[error("{path}: {message}")]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// A field has the wrong type or an unknown key.
+    #[error("{path}: {json_path}: {message}")]
+    Field {
+        /// The file.
+        path: PathBuf,
+        /// Where in the document, e.g. `regions[0].dofs[1].min`.
+        json_path: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The project parses but is inconsistent; every problem is listed.
+    #[error("{path}: {}", ProblemList(problems))]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// All problems found.
+        problems: Vec<Problem>,
+    },
+    /// The project's mesh could not be imported.
+    #[error("{path}: mesh: {source}")]
+    Mesh {
+        /// The project file.
+        path: PathBuf,
+        /// The import error (it names the mesh file).
+        source: Box<crate::mesh::ImportError>,
+    },
+    /// The project could not be written.
+    #[error("{path}: cannot save the project: {source}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+}
+
+struct ProblemList<'a>(&'a [Problem]);
+
+impl fmt::Display for ProblemList<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let n = self.0.len();
+        write!(f, "{n} problem{}", if n == 1 { "" } else { "s" })?;
+        for p in self.0 {
+            write!(f, "\n  {p}")?;
+        }
+        Ok(())
+    }
+}
+
+/// Parses project text read from `path` (used for messages) and checks it on its own (without the
+/// mesh).
+pub fn parse_project(path: &Path, text: &str) -> Result<Project, ProjectError> {
+    let value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| ProjectError::Syntax {
+            path: path.to_owned(),
+            line: e.line(),
+            column: e.column(),
+            message: e
+                .to_string()
+                .split(" at line")
+                .next()
+                .unwrap_or_default()
+                .to_owned(),
+        })?;
+    let value = migrate(value).map_err(|e| ProjectError::Format {
+        path: path.to_owned(),
+        message: match e {
+            MigrationError::NotAProject(why) => format!("not a posespace project ({why})"),
+            MigrationError::BadVersion(v) => format!("bad \"version\": {v}"),
+            MigrationError::TooNew(v) => {
+                format!("written by a newer posespace (format version {v}; this one reads up to {VERSION})")
+            }
+        },
+    })?;
+    let document: ProjectDocument = serde_path_to_error::deserialize(value).map_err(|e| {
+        let json_path = e.path().to_string();
+        ProjectError::Field {
+            path: path.to_owned(),
+            json_path,
+            message: e.into_inner().to_string(),
+        }
+    })?;
+    let project = Project {
+        mesh: document.mesh,
+        regions: document.regions,
+    };
+    let problems = validate(&project, None);
+    if problems.is_empty() {
+        Ok(project)
+    } else {
+        Err(ProjectError::Invalid {
+            path: path.to_owned(),
+            problems,
+        })
+    }
+}
+
+/// Reads the project file at `path` and checks it on its own (not against the mesh).
+pub fn read_project(path: &Path) -> Result<Project, ProjectError> {
+    let text = std::fs::read_to_string(path).map_err(|source| ProjectError::Read {
+        path: path.to_owned(),
+        source,
+    })?;
+    parse_project(path, &text)
+}
+
+/// The mesh file of a project stored at `project_path`.
+pub fn mesh_path(project_path: &Path, project: &Project) -> PathBuf {
+    let base = project_path.parent().unwrap_or_else(|| Path::new("."));
+    base.join(project.mesh.replace('/', std::path::MAIN_SEPARATOR_STR))
+}
+
+/// A project together with its imported mesh, both checked against each other.
+#[derive(Clone, Debug)]
+pub struct LoadedProject {
+    /// Where the project file is.
+    pub path: PathBuf,
+    /// The project.
+    pub project: Project,
+    /// The mesh it refers to.
+    pub asset: MeshAsset,
+}
+
+/// Reads a project and its mesh, and checks that every joint and shape it names exists.
+pub fn load_project(path: &Path) -> Result<LoadedProject, ProjectError> {
+    let project = read_project(path)?;
+    let asset =
+        crate::mesh::import_gltf(&mesh_path(path, &project)).map_err(|e| ProjectError::Mesh {
+            path: path.to_owned(),
+            source: Box::new(e),
+        })?;
+    check_against_mesh(path, &project, &asset)?;
+    Ok(LoadedProject {
+        path: path.to_owned(),
+        project,
+        asset,
+    })
+}
+
+/// Checks a project against the mesh it drives.
+pub fn check_against_mesh(
+    path: &Path,
+    project: &Project,
+    asset: &MeshAsset,
+) -> Result<(), ProjectError> {
+    let problems = validate(project, Some(asset));
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(ProjectError::Invalid {
+            path: path.to_owned(),
+            problems,
+        })
+    }
+}
+
+/// Saves `project` to `path` without ever leaving a broken file: the text goes to a temporary file in
+/// the same folder, is flushed to disk, the previous file is kept as `NAME.bak`, and the temporary file
+/// is renamed over `NAME` (atomic on one file system).
+pub fn save_project(project: &Project, path: &Path) -> Result<(), ProjectError> {
+    let text = project.to_json();
+    let temporary = write_temporary(path, &text)?;
+    replace_keeping_backup(&temporary, path)
+}
+
+/// The name of the temporary file a save of `path` writes first.
+pub fn temporary_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.saving"))
+}
+
+/// The backup a save of `path` keeps of the previous file.
+pub fn backup_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!("{name}.bak"))
+}
+
+/// First half of a save: writes and syncs the temporary file (a crash after this leaves `path` as it was).
+pub fn write_temporary(path: &Path, text: &str) -> Result<PathBuf, ProjectError> {
+    let failed = |source| ProjectError::Write {
+        path: path.to_owned(),
+        source,
+    };
+    let temporary = temporary_path(path);
+    let mut file = std::fs::File::create(&temporary).map_err(failed)?;
+    file.write_all(text.as_bytes()).map_err(failed)?;
+    file.sync_all().map_err(failed)?;
+    Ok(temporary)
+}
+
+/// Second half of a save: keeps the old file as `NAME.bak` and renames the temporary file into place.
+pub fn replace_keeping_backup(temporary: &Path, path: &Path) -> Result<(), ProjectError> {
+    let failed = |source| ProjectError::Write {
+        path: path.to_owned(),
+        source,
+    };
+    if path.exists() {
+        let backup = backup_path(path);
+        std::fs::copy(path, &backup).map_err(failed)?;
+        std::fs::File::open(&backup)
+            .and_then(|f| f.sync_all())
+            .map_err(failed)?;
+    }
+    std::fs::rename(temporary, path).map_err(failed)?;
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        // Persist the rename itself; not every platform can open a directory, so this is best effort.
+        if let Ok(d) = std::fs::File::open(dir) {
+            let _ = d.sync_all();
+        }
+    }
+    Ok(())
+}
