@@ -414,3 +414,33 @@ fn a_batch_gives_the_same_weights_as_single_queries() {
         }
     }
 }
+
+#[test]
+fn the_working_frame_maps_samples_to_their_vertices() {
+    let samples = vec![
+        vec![0.0, 5.0, 0.0],
+        vec![90.0, 5.0, 30.0],
+        vec![0.0, 5.0, 90.0],
+        vec![45.0, 5.0, 45.0],
+    ];
+    let space = build(&samples);
+    let (origin, basis) = space.working_frame();
+    assert_eq!(basis.len(), space.rank());
+    for (i, s) in samples.iter().enumerate() {
+        let u = space.normalize(s);
+        let z: Vec<f64> = basis
+            .iter()
+            .map(|b| {
+                b.iter()
+                    .zip(&u)
+                    .zip(&origin)
+                    .map(|((b, u), o)| b * (u - o))
+                    .sum()
+            })
+            .collect();
+        let v = space.vertex_working(i);
+        for (a, b) in z.iter().zip(&v) {
+            assert!((a - b).abs() < 1e-12);
+        }
+    }
+}

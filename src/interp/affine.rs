@@ -118,6 +118,27 @@ impl AffineFrame {
         matches!(self.projection, Projection::Axes(_))
     }
 
+    /// The origin `o` of the working frame (normalised coordinates, `dim` values).
+    pub fn origin(&self) -> &[f64] {
+        &self.origin
+    }
+
+    /// The `rank` orthonormal rows `b_r` of the working frame: working coordinate `r` of a normalised
+    /// point `u` is `b_r · (u - o)`.
+    pub fn basis_rows(&self) -> Vec<Vec<f64>> {
+        match &self.projection {
+            Projection::Axes(axes) => axes
+                .iter()
+                .map(|&a| {
+                    (0..self.dim)
+                        .map(|c| if c == a { 1.0 } else { 0.0 })
+                        .collect()
+                })
+                .collect(),
+            Projection::Basis(basis) => basis.chunks(self.dim).map(<[f64]>::to_vec).collect(),
+        }
+    }
+
     /// Working coordinates of the normalised point `u`, written to `z[..rank]`; returns the squared
     /// distance from `u` to the subspace.
     pub fn project(&self, u: &[f64], z: &mut [f64]) -> f64 {

@@ -444,6 +444,20 @@ impl PoseSpace {
         }
     }
 
+    /// The working frame: queries are normalised, then reduced to `rank()` coordinates `z_r = b_r · (u - o)`;
+    /// returns `(o, [b_r])`. For a full-rank pose space that is the identity.
+    pub fn working_frame(&self) -> (Vec<f64>, Vec<Vec<f64>>) {
+        (self.frame.origin().to_vec(), self.frame.basis_rows())
+    }
+
+    /// Working coordinates of a vertex of the triangulation (sample or virtual); see [`Self::working_frame`].
+    pub fn vertex_working(&self, v: usize) -> Vec<f64> {
+        match &self.complex {
+            Some(c) => c.vertex(v as u32).to_vec(),
+            None => Vec::new(),
+        }
+    }
+
     /// The hull facets as vertex lists (each `k` vertices of the triangulation), for drawing and export.
     pub fn hull_facets(&self) -> Vec<Vec<usize>> {
         let Some(c) = &self.complex else {
