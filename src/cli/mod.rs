@@ -1,6 +1,7 @@
 //! The command line: `posespace [FILE]` opens the editor, subcommands work without a window.
 
 pub mod csv;
+pub mod render;
 pub mod weights;
 
 use clap::{Parser, Subcommand};
@@ -35,6 +36,8 @@ pub struct Cli {
 pub enum Command {
     /// Blendshape weights of query poses against sample poses, as CSV on stdout.
     Weights(weights::WeightsArgs),
+    /// Render a project at a pose to a PNG, without a window.
+    Render(render::RenderArgs),
 }
 
 /// An error to report on stderr, with the exit status it maps to.
@@ -98,11 +101,44 @@ impl Output {
     }
 }
 
+/// Loads the project at `path`, or the built-in demo without one; errors are input errors.
+pub fn load_project_or_demo(
+    path: Option<&std::path::Path>,
+) -> Result<crate::rig::LoadedProject, CliError> {
+    match path {
+        Some(p) => crate::rig::load_project(p).map_err(|e| CliError::input(e.to_string())),
+        None => crate::rig::builtin::demo_project().map_err(|e| CliError::internal(e.to_string())),
+    }
+}
+
+/// Writes a PNG through a temporary file in the same folder, so a failure leaves no half image.
+pub fn write_png_atomically(
+    image: &image::RgbaImage,
+    path: &std::path::Path,
+) -> Result<(), CliError> {
+    let failed = |e: &dyn std::fmt::Display| {
+        CliError::input(format!("{}: cannot write the image: {e}", path.display()))
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out.png".into());
+    let temporary = path.with_file_name(format!(".{name}.writing"));
+    image
+        .save_with_format(&temporary, image::ImageFormat::Png)
+        .map_err(|e| failed(&e))?;
+    std::fs::rename(&temporary, path).map_err(|e| {
+        let _ = std::fs::remove_file(&temporary);
+        failed(&e)
+    })
+}
+
 /// Runs the program with the process arguments.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Some(Command::Weights(args)) => weights::run(args, &mut Output::stdout()),
+        Some(Command::Render(args)) => render::run(args),
         None => Err(CliError::input(
             "the editor is not part of this build yet; see `posespace --help`",
         )),

@@ -2,6 +2,7 @@
 
 pub mod builtin;
 pub mod dof;
+pub mod driver;
 pub mod evaluate;
 pub mod file;
 pub mod posing;
@@ -10,6 +11,7 @@ pub mod region;
 pub mod validate;
 
 pub use dof::{Channel, RotationOrder, channel_from_rotation, rotation_from_channels, swing_twist};
+pub use driver::PoseDriver;
 pub use evaluate::{RegionError, RegionSpace, RigEvaluator, normalisation_ranges, rest_pose};
 pub use file::{
     LoadedProject, ProjectError, load_project, parse_project, read_project, save_project,
