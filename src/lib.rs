@@ -6,3 +6,4 @@ pub mod gpu;
 pub mod interp;
 pub mod mesh;
 pub mod rig;
+pub mod ui;

@@ -1,0 +1,1 @@
+//! The editor: the eframe app, the only place that builds widgets.
