@@ -1,6 +1,7 @@
 //! The command line: `posespace [FILE]` opens the editor, subcommands work without a window.
 
 pub mod csv;
+pub mod mirror;
 pub mod render;
 pub mod weights;
 
@@ -38,6 +39,8 @@ pub enum Command {
     Weights(weights::WeightsArgs),
     /// Render a project at a pose to a PNG, without a window.
     Render(render::RenderArgs),
+    /// Add the mirror image of a region (left to right) to a project.
+    Mirror(mirror::MirrorArgs),
 }
 
 /// An error to report on stderr, with the exit status it maps to.
@@ -133,15 +136,31 @@ pub fn write_png_atomically(
     })
 }
 
+/// Opens the editor; a failed `--screenshot` makes the exit status 1.
+fn run_editor(cli: &Cli) -> Result<(), CliError> {
+    let failed = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let options = crate::ui::EditorOptions {
+        file: cli.file.clone(),
+        screenshot: cli.screenshot.clone(),
+        exit_after_frames: cli.exit_after_frames,
+        failed: failed.clone(),
+        config_dir: None,
+    };
+    crate::ui::run(options).map_err(CliError::internal)?;
+    if failed.load(std::sync::atomic::Ordering::SeqCst) {
+        return Err(CliError::internal("the screenshot could not be written"));
+    }
+    Ok(())
+}
+
 /// Runs the program with the process arguments.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Some(Command::Weights(args)) => weights::run(args, &mut Output::stdout()),
         Some(Command::Render(args)) => render::run(args),
-        None => Err(CliError::input(
-            "the editor is not part of this build yet; see `posespace --help`",
-        )),
+        Some(Command::Mirror(args)) => mirror::run(args),
+        None => run_editor(&cli),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -334,11 +334,12 @@ pub(crate) enum Walk {
     Exit(u32),
 }
 
-/// Clamps tiny negative barycentric coordinates to zero and rescales to sum 1.
+/// Sets rounding-level coordinates (and tiny negative ones) to zero and rescales to sum 1, so that a
+/// pose on a face of its simplex turns on only that face's samples.
 fn clamp_normalize(bary: &mut [f64]) {
     let mut total = 0.0;
     for b in bary.iter_mut() {
-        if *b < 0.0 {
+        if *b < 1e-14 {
             *b = 0.0;
         }
         total += *b;

@@ -18,7 +18,15 @@ pub struct PoseDriver {
 impl PoseDriver {
     /// Builds every region's pose space for `asset`'s shapes.
     pub fn new(project: &Project, asset: &MeshAsset) -> Result<Self, RegionError> {
-        let shapes = asset.shapes().into_iter().map(|s| s.name).collect();
+        Self::with_shapes(
+            project,
+            asset.shapes().into_iter().map(|s| s.name).collect(),
+        )
+    }
+
+    /// Like [`Self::new`] with the mesh's shape names given (`MeshAsset::shapes` order), so that the
+    /// pose spaces can be rebuilt on another thread without the mesh.
+    pub fn with_shapes(project: &Project, shapes: Vec<String>) -> Result<Self, RegionError> {
         let evaluator = RigEvaluator::new(project, shapes)?;
         let locators = vec![Locator::default(); project.regions.len()];
         Ok(Self {

@@ -5,6 +5,7 @@ pub mod dof;
 pub mod driver;
 pub mod evaluate;
 pub mod file;
+pub mod mirror;
 pub mod posing;
 pub mod project;
 pub mod region;

@@ -1,1 +1,56 @@
 //! The editor: the eframe app, the only place that builds widgets.
+//!
+//! [`run`] opens the window on the wgpu renderer (Vulkan, Metal, DX12 or GL; Mesa's lavapipe without a
+//! GPU) and falls back to eframe's OpenGL renderer, where the viewport draws with the CPU reference
+//! deformer.
+
+pub mod app;
+mod autosave;
+mod config;
+mod cpu_view;
+mod document;
+mod history;
+mod jobs;
+mod menu;
+mod messages;
+mod modals;
+mod regions;
+mod shortcuts;
+mod status;
+mod viewport;
+mod weights;
+
+pub use app::{EditorApp, EditorOptions};
+pub use viewport::Backend;
+
+/// Opens the editor window and runs it until it closes.
+pub fn run(options: EditorOptions) -> Result<(), String> {
+    let native = |renderer| eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("posespace")
+            .with_inner_size([1440.0, 880.0])
+            .with_min_inner_size([720.0, 480.0])
+            .with_drag_and_drop(true),
+        renderer,
+        ..eframe::NativeOptions::default()
+    };
+    let wgpu = {
+        let options = options.clone();
+        eframe::run_native(
+            "posespace",
+            native(eframe::Renderer::Wgpu),
+            Box::new(move |cc| Ok(Box::new(EditorApp::new(cc, options)))),
+        )
+    };
+    match wgpu {
+        Ok(()) => Ok(()),
+        Err(wgpu_error) => eframe::run_native(
+            "posespace",
+            native(eframe::Renderer::Glow),
+            Box::new(move |cc| Ok(Box::new(EditorApp::new(cc, options)))),
+        )
+        .map_err(|glow_error| {
+            format!("no renderer could open a window: wgpu: {wgpu_error}; OpenGL: {glow_error}")
+        }),
+    }
+}

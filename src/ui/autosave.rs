@@ -1,0 +1,79 @@
+//! Autosave while there are unsaved changes, and recovery after a crash.
+//!
+//! The sidecar of `NAME.json` is `.NAME.json.autosave` beside it; a project never saved autosaves to
+//! the editor's folder. A sidecar is removed once the project is saved or its changes are discarded, so
+//! finding one at start means the editor did not get to do that: it offers to recover it.
+
+use super::document::Document;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Seconds between autosaves while the project has unsaved changes.
+pub const INTERVAL_SECONDS: f64 = 20.0;
+
+/// What an autosave holds.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Sidecar {
+    /// The project file the changes belong to (`None`: never saved).
+    pub project_path: Option<PathBuf>,
+    /// The mesh (absolute); `None`: the built-in demo mesh.
+    pub mesh_path: Option<PathBuf>,
+    /// The project text at the time of the autosave.
+    pub project: String,
+}
+
+/// The sidecar file for a document saved at `path` (or never saved: in the editor's folder `config`).
+pub fn sidecar_path(path: Option<&Path>, config: Option<&Path>) -> Option<PathBuf> {
+    match path {
+        Some(p) => {
+            let name = p.file_name()?.to_string_lossy().into_owned();
+            Some(p.with_file_name(format!(".{name}.autosave")))
+        }
+        None => config.map(|d| d.join("untitled.autosave")),
+    }
+}
+
+/// Writes the document's sidecar (best effort; returns whether it worked).
+pub fn write(doc: &Document, config: Option<&Path>) -> bool {
+    let Some(path) = sidecar_path(doc.path.as_deref(), config) else {
+        return false;
+    };
+    let sidecar = Sidecar {
+        project_path: doc.path.clone(),
+        mesh_path: doc.mesh_file.clone(),
+        project: doc.project.to_json(),
+    };
+    let Ok(text) = serde_json::to_string_pretty(&sidecar) else {
+        return false;
+    };
+    if let Some(dir) = path.parent() {
+        let _ = std::fs::create_dir_all(dir);
+    }
+    let temporary = path.with_extension("autosave-writing");
+    std::fs::write(&temporary, text)
+        .and_then(|()| std::fs::rename(&temporary, &path))
+        .is_ok()
+}
+
+/// A sidecar left for a document at `path`, if one exists and is newer than the project file.
+pub fn find(path: Option<&Path>, config: Option<&Path>) -> Option<(PathBuf, Sidecar)> {
+    let sidecar_file = sidecar_path(path, config)?;
+    let text = std::fs::read_to_string(&sidecar_file).ok()?;
+    let sidecar: Sidecar = serde_json::from_str(&text).ok()?;
+    if let Some(project) = path {
+        let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+        if let (Some(saved), Some(autosaved)) = (modified(project), modified(&sidecar_file))
+            && autosaved < saved
+        {
+            return None;
+        }
+    }
+    Some((sidecar_file, sidecar))
+}
+
+/// Removes the sidecar of a document at `path` (after a save or a discard).
+pub fn remove(path: Option<&Path>, config: Option<&Path>) {
+    if let Some(p) = sidecar_path(path, config) {
+        let _ = std::fs::remove_file(p);
+    }
+}
