@@ -114,3 +114,27 @@ fn small_models_match_cpu() {
         check(&asset, model, random_case(&asset));
     }
 }
+
+/// The built-in demo at poses the rig produces: weights from the pose space, joints from the DOFs.
+fn demo_pose(rng: &mut Rng) -> ScenePose {
+    let demo = posespace::rig::builtin::demo_project().unwrap();
+    let mut driver = posespace::rig::PoseDriver::new(&demo.project, &demo.asset).unwrap();
+    let values: Vec<Vec<f64>> = demo
+        .project
+        .regions
+        .iter()
+        .map(|r| {
+            r.dofs
+                .iter()
+                .map(|d| f64::from(rng.range(d.min as f32 - 20.0, d.max as f32 + 20.0)))
+                .collect()
+        })
+        .collect();
+    driver.pose(&demo.project, &demo.asset, &values).0
+}
+
+#[test]
+fn demo_matches_cpu_at_random_poses() {
+    let demo = posespace::rig::builtin::demo_project().unwrap();
+    check(&demo.asset, "demo", demo_pose);
+}

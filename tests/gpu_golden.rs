@@ -126,3 +126,26 @@ fn comparison_rejects_real_changes() {
         compare(&golden, &dim)
     );
 }
+
+#[test]
+fn demo_arm_at_a_fixed_pose() {
+    let Some(context) = context() else { return };
+    let demo = posespace::rig::builtin::demo_project().unwrap();
+    let mut driver = posespace::rig::PoseDriver::new(&demo.project, &demo.asset).unwrap();
+    let (pose, _) = driver.pose(&demo.project, &demo.asset, &[vec![40.0, 25.0, 110.0]]);
+    let rest = ScenePose::rest(&demo.asset);
+    let mut camera = Camera {
+        yaw: 0.5,
+        pitch: 0.25,
+        ..Camera::default()
+    };
+    camera.frame_bounds(&deform(&demo.asset, &rest).bounds().unwrap(), 1.0);
+    let image = golden_render(
+        context,
+        &demo.asset,
+        &pose,
+        &camera,
+        &ViewOptions::default(),
+    );
+    assert_golden("demo_arm_bent", &image);
+}

@@ -290,3 +290,19 @@ fn cpu_and_gpu_deform_paths_render_alike() {
     eprintln!("GPU vs CPU deform path: {difference:?}");
     assert!(difference.acceptable(), "{difference:?}");
 }
+
+#[test]
+fn demo_elbow_bend_changes_only_the_forearm_side() {
+    let Some(context) = context() else { return };
+    let demo = posespace::rig::builtin::demo_project().unwrap();
+    let mut driver = posespace::rig::PoseDriver::new(&demo.project, &demo.asset).unwrap();
+    let mut pose_at = |elbow: f64| {
+        driver
+            .pose(&demo.project, &demo.asset, &[vec![20.0, 10.0, elbow]])
+            .0
+    };
+    let (a, b) = (pose_at(30.0), pose_at(70.0));
+    // The correctives are on in both poses, and differ.
+    assert_ne!(a.weights, b.weights);
+    check_changes_are_local(context, &demo.asset, &a, &b, &ViewOptions::default());
+}
