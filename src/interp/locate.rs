@@ -21,6 +21,9 @@ pub struct Locator {
     /// For unrelated queries (batches): if the last simplex does not hold the query, restart from the
     /// grid instead of walking from there.
     pub(crate) unrelated: bool,
+    /// For unrelated queries: a running score of how often the last simplex held the next query, to
+    /// skip that check when the batch is in no useful order.
+    pub(crate) repeat_score: i32,
 }
 
 impl Default for Locator {
@@ -29,6 +32,7 @@ impl Default for Locator {
             simplex: NONE,
             facet: NONE,
             unrelated: false,
+            repeat_score: 0,
         }
     }
 }
@@ -74,9 +78,13 @@ impl Complex {
         let start = if valid && !hint.unrelated {
             hint.simplex
         } else {
-            if valid {
+            // In a batch, try the last simplex while that keeps paying off (sorted queries, an
+            // animation); every 32nd query tries it anyway, so a change of order is noticed.
+            let try_last = hint.repeat_score > -8 || hint.repeat_score % 32 == 0;
+            if valid && try_last {
                 let bary = self.barycentric_k::<K>(hint.simplex as usize, z);
                 if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
+                    hint.repeat_score = (hint.repeat_score + 4).min(64);
                     let mut bary = bary;
                     clamp_normalize(&mut bary[..=K]);
                     return Landing {
@@ -86,6 +94,7 @@ impl Complex {
                     };
                 }
             }
+            hint.repeat_score = (hint.repeat_score - 1).max(-1024);
             self.grid.start(z)
         };
         let landing = match self.walk_k::<K>(z, start) {

@@ -277,10 +277,12 @@ impl PoseSpace {
             .min(count / 1024)
             .max(1);
         if threads == 1 {
+            out.reserve(count, self.rank() + 1);
             self.batch_into(&poses[..count * self.dim], out);
             return;
         }
         let per = count.div_ceil(threads);
+        let row = self.rank() + 1;
         let parts: Vec<BatchWeights> = std::thread::scope(|scope| {
             let handles: Vec<_> = poses[..count * self.dim]
                 .chunks(per * self.dim)
@@ -288,6 +290,7 @@ impl PoseSpace {
                     scope.spawn(move || {
                         let mut part = BatchWeights::default();
                         part.clear();
+                        part.reserve(chunk.len() / self.dim, row);
                         self.batch_into(chunk, &mut part);
                         part
                     })
@@ -295,6 +298,7 @@ impl PoseSpace {
                 .collect();
             handles.into_iter().filter_map(|h| h.join().ok()).collect()
         });
+        out.reserve(count, row);
         for part in parts {
             let base = out.samples.len();
             out.samples.extend_from_slice(&part.samples);

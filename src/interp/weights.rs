@@ -92,6 +92,13 @@ impl BatchWeights {
             .map(|(&s, &w)| (s as usize, w))
     }
 
+    /// Makes room for `rows` more rows of about `per_row` entries.
+    pub(crate) fn reserve(&mut self, rows: usize, per_row: usize) {
+        self.offsets.reserve(rows);
+        self.samples.reserve(rows * per_row);
+        self.values.reserve(rows * per_row);
+    }
+
     pub(crate) fn clear(&mut self) {
         self.offsets.clear();
         self.offsets.push(0);
