@@ -1,6 +1,9 @@
 //! The command line: `posespace [FILE]` opens the editor, subcommands work without a window.
 
+pub mod bake;
 pub mod csv;
+pub mod export;
+pub mod output;
 pub mod weights;
 
 use clap::{Parser, Subcommand};
@@ -35,6 +38,10 @@ pub struct Cli {
 pub enum Command {
     /// Blendshape weights of query poses against sample poses, as CSV on stdout.
     Weights(weights::WeightsArgs),
+    /// A project's regions as setup JSON that a runtime evaluates without posespace.
+    Export(export::ExportArgs),
+    /// Per-frame shape weights of an animation (CSV of DOF values, or a glTF clip), as CSV.
+    Bake(bake::BakeArgs),
 }
 
 /// An error to report on stderr, with the exit status it maps to.
@@ -103,6 +110,8 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Some(Command::Weights(args)) => weights::run(args, &mut Output::stdout()),
+        Some(Command::Export(args)) => export::run(args),
+        Some(Command::Bake(args)) => bake::run(args, &mut Output::stdout()),
         None => Err(CliError::input(
             "the editor is not part of this build yet; see `posespace --help`",
         )),

@@ -1,16 +1,22 @@
 //! The rig model: regions, DOFs, poses, shape assignments, the project file and its validation.
 
+pub mod bake;
 pub mod builtin;
+pub mod clip;
 pub mod dof;
 pub mod evaluate;
+pub mod export;
 pub mod file;
 pub mod posing;
 pub mod project;
 pub mod region;
 pub mod validate;
 
+pub use bake::{BakeError, Baker, default_frame};
+pub use clip::{ClipError, ClipFrames, retarget, sample_clip};
 pub use dof::{Channel, RotationOrder, channel_from_rotation, rotation_from_channels, swing_twist};
 pub use evaluate::{RegionError, RegionSpace, RigEvaluator, normalisation_ranges, rest_pose};
+pub use export::{RegionSetup, SetupError, export_all, export_region};
 pub use file::{
     LoadedProject, ProjectError, load_project, parse_project, read_project, save_project,
 };

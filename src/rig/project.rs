@@ -78,7 +78,7 @@ impl Project {
 
 /// Puts arrays that hold only numbers on one line (`[0.0, 90.0]`), so that a pose reads as one line.
 /// Text inside JSON strings is left alone.
-fn compact_number_arrays(pretty: &str) -> String {
+pub(crate) fn compact_number_arrays(pretty: &str) -> String {
     let bytes = pretty.as_bytes();
     let mut out = String::with_capacity(pretty.len());
     let mut i = 0;

@@ -1,0 +1,190 @@
+//! `posespace bake`: per-frame shape weights of an animation, as CSV.
+//!
+//! The animation is either a CSV table of DOF values (a `frame` column and `region/dof` columns) or a
+//! clip of a glTF file, sampled at a frame rate and measured on the project's skeleton.
+
+use super::csv::{CsvError, Table};
+use super::output::write_file_atomically;
+use super::weights::csv_field;
+use super::{CliError, Output};
+use crate::mesh::import_gltf;
+use crate::rig::{
+    Baker, Project, default_frame, load_project, read_project, retarget, sample_clip,
+};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `posespace bake`.
+#[derive(Debug, clap::Args)]
+pub struct BakeArgs {
+    /// The project file (`.json`).
+    pub project: PathBuf,
+    /// The animation: a CSV table (a `frame` column and `region/dof` columns; a DOF without a column
+    /// stays at its default) or a `.glb` / `.gltf` file with animation clips.
+    #[arg(long, value_name = "A.csv|A.glb")]
+    pub animation: PathBuf,
+    /// The glTF clip to bake (may be left out when the file has exactly one).
+    #[arg(long, value_name = "NAME")]
+    pub clip: Option<String>,
+    /// Frames per second at which a glTF clip is sampled, from its first key to its last.
+    #[arg(long, value_name = "FPS")]
+    pub fps: Option<f64>,
+    /// Where to write the weights (replaced atomically); default: stdout.
+    #[arg(long, value_name = "W.csv")]
+    pub out: Option<PathBuf>,
+}
+
+/// The frame rate a glTF clip is sampled at without `--fps`.
+pub const DEFAULT_FPS: f64 = 30.0;
+
+/// Runs the command, writing the CSV to `--out` or to `out`.
+pub fn run(args: &BakeArgs, out: &mut Output) -> Result<(), CliError> {
+    let text = if is_gltf(&args.animation) {
+        bake_clip(args)?
+    } else {
+        if args.clip.is_some() || args.fps.is_some() {
+            return Err(CliError::input(format!(
+                "{}: --clip and --fps apply to glTF animations (.glb, .gltf), not to CSV",
+                args.animation.display()
+            )));
+        }
+        bake_csv(args)?
+    };
+    match &args.out {
+        Some(path) => write_file_atomically(path, &text),
+        None => out.write(&text),
+    }
+}
+
+fn is_gltf(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("glb") || e.eq_ignore_ascii_case("gltf"))
+}
+
+fn baker(path: &Path, project: &Project) -> Result<Baker, CliError> {
+    Baker::new(project).map_err(|e| CliError::input(format!("{}: {e}", path.display())))
+}
+
+/// The output: a header `frame,<shape>,...` and one row per frame.
+struct Weights {
+    text: String,
+    row: Vec<f64>,
+}
+
+impl Weights {
+    fn new(baker: &Baker) -> Self {
+        let mut text = String::from("frame");
+        for shape in baker.shapes() {
+            text.push(',');
+            text.push_str(&csv_field(shape));
+        }
+        text.push('\n');
+        Self {
+            text,
+            row: vec![0.0; baker.shapes().len()],
+        }
+    }
+
+    fn push(&mut self, frame: f64) {
+        let _ = write!(self.text, "{frame}");
+        for w in &self.row {
+            let _ = write!(self.text, ",{w}");
+        }
+        self.text.push('\n');
+    }
+}
+
+fn bake_csv(args: &BakeArgs) -> Result<String, CliError> {
+    let project = read_project(&args.project).map_err(|e| CliError::input(e.to_string()))?;
+    let mut baker = baker(&args.project, &project)?;
+    let table = Table::read(&args.animation)?;
+    let (frame_column, columns) = animation_columns(&table, &baker.dof_names())?;
+    let defaults = default_frame(&project);
+    let mut values = defaults.clone();
+    let mut out = Weights::new(&baker);
+    for (i, row) in table.rows.iter().enumerate() {
+        let frame = table.number(&row[frame_column])?;
+        values.copy_from_slice(&defaults);
+        for &(column, dof) in &columns {
+            values[dof] = table.number(&row[column])?;
+        }
+        baker
+            .bake_frame(i, &values, &mut out.row)
+            .map_err(|e| CliError::input(format!("{}: {e}", table.file)))?;
+        out.push(frame);
+    }
+    Ok(out.text)
+}
+
+/// The `frame` column and, for every other column, its index in a frame (by its `region/dof` name).
+fn animation_columns(
+    table: &Table,
+    dofs: &[String],
+) -> Result<(usize, Vec<(usize, usize)>), CsvError> {
+    let frame = table.column("frame").ok_or_else(|| CsvError {
+        file: table.file.clone(),
+        line: table.header.first().map_or(1, |h| h.line),
+        column: 1,
+        message: "no 'frame' column".into(),
+    })?;
+    let mut columns = Vec::new();
+    for (c, field) in table.header.iter().enumerate() {
+        if c == frame {
+            continue;
+        }
+        let dof = dofs.iter().position(|d| *d == field.text).ok_or_else(|| {
+            table.error_at(
+                field,
+                format!(
+                    "unknown column '{}': expected 'frame' or REGION/DOF, one of {}",
+                    field.text,
+                    dofs.join(", ")
+                ),
+            )
+        })?;
+        columns.push((c, dof));
+    }
+    Ok((frame, columns))
+}
+
+fn bake_clip(args: &BakeArgs) -> Result<String, CliError> {
+    let loaded = load_project(&args.project).map_err(|e| CliError::input(e.to_string()))?;
+    let mut baker = baker(&args.project, &loaded.project)?;
+    let file = args.animation.display().to_string();
+    let source = import_gltf(&args.animation).map_err(|e| CliError::input(e.to_string()))?;
+    let names: Vec<&str> = source.animations.iter().map(|a| a.name.as_str()).collect();
+    let available = || {
+        if names.is_empty() {
+            "the file has no clips".to_owned()
+        } else {
+            format!("available clips: {}", names.join(", "))
+        }
+    };
+    let clip = match (&args.clip, source.animations.as_slice()) {
+        (Some(name), clips) => clips.iter().find(|a| &a.name == name).ok_or_else(|| {
+            CliError::input(format!("{file}: no clip \"{name}\" ({})", available()))
+        })?,
+        (None, [only]) => only,
+        (None, _) => {
+            return Err(CliError::input(format!(
+                "{file}: name the clip to bake with --clip ({})",
+                available()
+            )));
+        }
+    };
+    let clip = retarget(clip, &source.nodes, &loaded.asset.nodes);
+    let fps = args.fps.unwrap_or(DEFAULT_FPS);
+    let frames = sample_clip(&loaded.asset, &loaded.project, &clip, fps)
+        .map_err(|e| CliError::input(format!("{file}: {e}")))?;
+    let width = baker.width();
+    let mut out = Weights::new(&baker);
+    for (i, _) in frames.times.iter().enumerate() {
+        let values = &frames.values[i * width..(i + 1) * width];
+        baker
+            .bake_frame(i, values, &mut out.row)
+            .map_err(|e| CliError::input(format!("{file}: {e}")))?;
+        out.push(i as f64);
+    }
+    Ok(out.text)
+}
