@@ -147,15 +147,36 @@ pub fn channel_from_rotation(delta: Quat, channel: Channel, order: RotationOrder
             _ => f64::from(swing.to_scaled_axis().z).to_degrees(),
         }
     } else {
-        let (a, b, c) = delta.to_euler(order.euler());
-        let angles = [a, b, c];
+        let angles = euler_nearest_rest(delta, order);
         let axis = match channel {
             Channel::RotateX => 0,
             Channel::RotateY => 1,
             _ => 2,
         };
         let slot = order.axes().iter().position(|&x| x == axis).unwrap_or(0);
-        f64::from(angles[slot]).to_degrees()
+        angles[slot]
+    }
+}
+
+/// The Euler angles of `delta` (degrees, in application order) nearest to rest.
+///
+/// Every rotation has two Euler triples, `(a, b, c)` with the middle angle in `[-90°, 90°]` (what
+/// glam returns) and `(a + 180°, 180° - b, c + 180°)`. The first alone cannot say a hinge bent past
+/// 90° about the middle axis (an elbow at 145° would read as `(180°, 35°, 180°)`); the triple with the
+/// smaller angles can.
+fn euler_nearest_rest(delta: Quat, order: RotationOrder) -> [f64; 3] {
+    let (a, b, c) = delta.to_euler(order.euler());
+    let first = [a, b, c].map(|x| f64::from(x).to_degrees());
+    let second = [
+        wrap_degrees(first[0] + 180.0),
+        wrap_degrees(180.0 - first[1]),
+        wrap_degrees(first[2] + 180.0),
+    ];
+    let size = |t: &[f64; 3]| t.iter().map(|x| x * x).sum::<f64>();
+    if size(&second) < size(&first) {
+        second
+    } else {
+        first
     }
 }
 
@@ -231,6 +252,42 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_hinge_bent_past_ninety_degrees_about_the_middle_axis_reads_back() {
+        let orders = [
+            (RotationOrder::Xyz, Channel::RotateY),
+            (RotationOrder::Yxz, Channel::RotateX),
+            (RotationOrder::Xzy, Channel::RotateZ),
+        ];
+        for (order, channel) in orders {
+            for v in [-170.0, -120.0, 91.0, 145.0, 179.0] {
+                let q = rotation_from_channels(&[(channel, v)], order);
+                let back = channel_from_rotation(q, channel, order);
+                assert!(
+                    (back - v).abs() < 1e-3,
+                    "{order:?} {channel:?}: {back} != {v}"
+                );
+                for other in [Channel::RotateX, Channel::RotateY, Channel::RotateZ] {
+                    if other != channel {
+                        assert!(channel_from_rotation(q, other, order).abs() < 1e-3);
+                    }
+                }
+            }
+        }
+        // The other triple describes the same rotation.
+        let values = [
+            (Channel::RotateX, 25.0),
+            (Channel::RotateY, 130.0),
+            (Channel::RotateZ, -70.0),
+        ];
+        let q = rotation_from_channels(&values, RotationOrder::Xyz);
+        let back: Vec<(Channel, f64)> = values
+            .iter()
+            .map(|&(c, _)| (c, channel_from_rotation(q, c, RotationOrder::Xyz)))
+            .collect();
+        assert!(close(rotation_from_channels(&back, RotationOrder::Xyz), q));
     }
 
     #[test]
