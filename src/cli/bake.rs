@@ -67,12 +67,12 @@ fn baker(path: &Path, project: &Project) -> Result<Baker, CliError> {
 }
 
 /// The output: a header `frame,<shape>,...` and one row per frame.
-struct Weights {
+struct WeightTable {
     text: String,
     row: Vec<f64>,
 }
 
-impl Weights {
+impl WeightTable {
     fn new(baker: &Baker) -> Self {
         let mut text = String::from("frame");
         for shape in baker.shapes() {
@@ -102,7 +102,7 @@ fn bake_csv(args: &BakeArgs) -> Result<String, CliError> {
     let (frame_column, columns) = animation_columns(&table, &baker.dof_names())?;
     let defaults = default_frame(&project);
     let mut values = defaults.clone();
-    let mut out = Weights::new(&baker);
+    let mut out = WeightTable::new(&baker);
     for (i, row) in table.rows.iter().enumerate() {
         let frame = table.number(&row[frame_column])?;
         values.copy_from_slice(&defaults);
@@ -178,7 +178,7 @@ fn bake_clip(args: &BakeArgs) -> Result<String, CliError> {
     let frames = sample_clip(&loaded.asset, &loaded.project, &clip, fps)
         .map_err(|e| CliError::input(format!("{file}: {e}")))?;
     let width = baker.width();
-    let mut out = Weights::new(&baker);
+    let mut out = WeightTable::new(&baker);
     for (i, _) in frames.times.iter().enumerate() {
         let values = &frames.values[i * width..(i + 1) * width];
         baker
