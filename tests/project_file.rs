@@ -45,13 +45,13 @@ fn saving_keeps_the_previous_file_and_an_interrupted_save_loses_nothing() {
     // Interrupted: the temporary file is written but never renamed; the project on disk is untouched.
     let mut changed = project.clone();
     changed.regions[0].poses.pop();
-    write_temporary(&path, &changed.to_json()).unwrap();
+    write_temporary(&path, changed.to_json()).unwrap();
     assert_eq!(read_project(&path).unwrap(), project);
     // A later save completes normally over the stale temporary file.
     save_project(&changed, &path).unwrap();
     assert_eq!(read_project(&path).unwrap(), changed);
     // The second half on its own also works (what a save does after the first half).
-    write_temporary(&path, &project.to_json()).unwrap();
+    write_temporary(&path, project.to_json()).unwrap();
     replace_keeping_backup(&temporary_path(&path), &path).unwrap();
     assert_eq!(read_project(&path).unwrap(), project);
 }

@@ -1,7 +1,10 @@
 //! The command line: `posespace [FILE]` opens the editor, subcommands work without a window.
 
+pub mod bake;
 pub mod csv;
+pub mod export;
 pub mod mirror;
+pub mod output;
 pub mod render;
 pub mod weights;
 
@@ -37,10 +40,14 @@ pub struct Cli {
 pub enum Command {
     /// Blendshape weights of query poses against sample poses, as CSV on stdout.
     Weights(weights::WeightsArgs),
-    /// Render a project at a pose to a PNG, without a window.
-    Render(render::RenderArgs),
+    /// A project's regions as setup JSON that a runtime evaluates without posespace.
+    Export(export::ExportArgs),
+    /// Per-frame shape weights of an animation (CSV of DOF values, or a glTF clip), as CSV.
+    Bake(bake::BakeArgs),
     /// Add the mirror image of a region (left to right) to a project.
     Mirror(mirror::MirrorArgs),
+    /// Render a project at a pose to a PNG, without a window.
+    Render(render::RenderArgs),
 }
 
 /// An error to report on stderr, with the exit status it maps to.
@@ -114,28 +121,6 @@ pub fn load_project_or_demo(
     }
 }
 
-/// Writes a PNG through a temporary file in the same folder, so a failure leaves no half image.
-pub fn write_png_atomically(
-    image: &image::RgbaImage,
-    path: &std::path::Path,
-) -> Result<(), CliError> {
-    let failed = |e: &dyn std::fmt::Display| {
-        CliError::input(format!("{}: cannot write the image: {e}", path.display()))
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out.png".into());
-    let temporary = path.with_file_name(format!(".{name}.writing"));
-    image
-        .save_with_format(&temporary, image::ImageFormat::Png)
-        .map_err(|e| failed(&e))?;
-    std::fs::rename(&temporary, path).map_err(|e| {
-        let _ = std::fs::remove_file(&temporary);
-        failed(&e)
-    })
-}
-
 /// Opens the editor; a failed `--screenshot` makes the exit status 1.
 fn run_editor(cli: &Cli) -> Result<(), CliError> {
     let failed = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
@@ -158,8 +143,10 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Some(Command::Weights(args)) => weights::run(args, &mut Output::stdout()),
-        Some(Command::Render(args)) => render::run(args),
+        Some(Command::Export(args)) => export::run(args),
+        Some(Command::Bake(args)) => bake::run(args, &mut Output::stdout()),
         Some(Command::Mirror(args)) => mirror::run(args),
+        Some(Command::Render(args)) => render::run(args),
         None => run_editor(&cli),
     };
     match result {

@@ -158,5 +158,5 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     };
     let image = render_png(asset, &pose, &camera, size, &view)
         .map_err(|e| CliError::internal(format!("render: {e}")))?;
-    super::write_png_atomically(&image, &args.out)
+    super::output::write_png_atomically(&image, &args.out)
 }

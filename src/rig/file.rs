@@ -223,14 +223,14 @@ pub fn backup_path(path: &Path) -> PathBuf {
 }
 
 /// First half of a save: writes and syncs the temporary file (a crash after this leaves `path` as it was).
-pub fn write_temporary(path: &Path, text: &str) -> Result<PathBuf, ProjectError> {
+pub fn write_temporary(path: &Path, text: impl AsRef<[u8]>) -> Result<PathBuf, ProjectError> {
     let failed = |source| ProjectError::Write {
         path: path.to_owned(),
         source,
     };
     let temporary = temporary_path(path);
     let mut file = std::fs::File::create(&temporary).map_err(failed)?;
-    file.write_all(text.as_bytes()).map_err(failed)?;
+    file.write_all(text.as_ref()).map_err(failed)?;
     file.sync_all().map_err(failed)?;
     Ok(temporary)
 }

@@ -721,5 +721,5 @@ fn save_screenshot(image: &egui::ColorImage, path: &Path) -> Result<(), String> 
     let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
     let rgba =
         image::RgbaImage::from_raw(w as u32, h as u32, bytes).ok_or("screenshot size mismatch")?;
-    crate::cli::write_png_atomically(&rgba, path).map_err(|e| e.message)
+    crate::cli::output::write_png_atomically(&rgba, path).map_err(|e| e.message)
 }
