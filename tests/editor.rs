@@ -188,3 +188,29 @@ fn the_editor_renders_the_demo_with_wgpu() {
     let options = egui_kittest::SnapshotOptions::new().max_failed_pixels(800);
     harness.snapshot_options("editor_demo", &options);
 }
+
+#[test]
+fn the_selected_region_exports_for_a_runtime() {
+    let mut harness = editor();
+    settle(&mut harness);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("arm.setup.json");
+    assert!(harness.state_mut().export_region(&path));
+    let setup: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(setup["format"], "posespace-region-setup");
+    assert_eq!(setup["region"], "arm");
+    // An unwritable place is an error in the app, not a panic.
+    assert!(
+        !harness
+            .state_mut()
+            .export_region(&dir.path().join("no/such/dir/x.json"))
+    );
+    assert!(
+        harness
+            .state()
+            .messages
+            .iter()
+            .any(|m| m.error && m.text.contains("no/such/dir"))
+    );
+}

@@ -493,6 +493,38 @@ impl EditorApp {
         }
     }
 
+    /// Writes the selected region's setup for a runtime (what `posespace export` writes).
+    pub fn export_region(&mut self, path: &Path) -> bool {
+        let Some(region) = self
+            .doc
+            .project
+            .regions
+            .get(self.region)
+            .map(|r| r.name.clone())
+        else {
+            return false;
+        };
+        let written = crate::rig::export::export_region(&self.doc.project, self.region)
+            .map_err(|e| e.to_string())
+            .and_then(|setup| {
+                crate::cli::output::write_file_atomically(path, setup.to_json())
+                    .map_err(|e| e.message)
+            });
+        match written {
+            Ok(()) => {
+                self.note(format!(
+                    "exported region \"{region}\" to {}",
+                    path.display()
+                ));
+                true
+            }
+            Err(e) => {
+                self.error(e);
+                false
+            }
+        }
+    }
+
     /// Offers the autosave of a document at `path`, if one was left behind.
     fn offer_recovery(&mut self, path: Option<&Path>) {
         if let Some((file, sidecar)) = autosave::find(path, self.config.as_deref()) {
@@ -587,6 +619,9 @@ impl EditorApp {
                 }
                 JobDone::Dialog(DialogPurpose::SaveAs, Some(path)) => {
                     self.save_to(&path);
+                }
+                JobDone::Dialog(DialogPurpose::ExportRegion, Some(path)) => {
+                    self.export_region(&path);
                 }
             }
         }

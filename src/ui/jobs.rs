@@ -15,6 +15,8 @@ pub enum DialogPurpose {
     ImportMesh,
     /// Choose where to save the project.
     SaveAs,
+    /// Choose where to write the selected region's setup for a runtime.
+    ExportRegion,
 }
 
 /// A finished background task.
@@ -99,6 +101,7 @@ pub fn file_dialog(
                 .add_filter("any file", &["*"]),
             DialogPurpose::ImportMesh => dialog.add_filter("glTF mesh", &["glb", "gltf"]),
             DialogPurpose::SaveAs => dialog.add_filter("posespace project", &["json"]),
+            DialogPurpose::ExportRegion => dialog.add_filter("region setup", &["json"]),
         };
         if let Some(path) = &suggested {
             if let Some(dir) = path.parent() {
@@ -110,7 +113,7 @@ pub fn file_dialog(
         }
         let chosen = match purpose {
             DialogPurpose::Open | DialogPurpose::ImportMesh => dialog.pick_file(),
-            DialogPurpose::SaveAs => dialog.save_file(),
+            DialogPurpose::SaveAs | DialogPurpose::ExportRegion => dialog.save_file(),
         };
         JobDone::Dialog(purpose, chosen)
     });

@@ -41,6 +41,16 @@ pub fn menu_bar_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
                 app.save_as(&ctx);
                 ui.close();
             }
+            if ui
+                .add_enabled(
+                    !app.doc.project.regions.is_empty(),
+                    egui::Button::new("Export region setup…"),
+                )
+                .clicked()
+            {
+                app.file_dialog(&ctx, DialogPurpose::ExportRegion);
+                ui.close();
+            }
             ui.separator();
             if ui.button("Quit").clicked() {
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);
