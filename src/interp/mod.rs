@@ -7,6 +7,7 @@
 mod affine;
 mod cells;
 mod complex;
+mod coverage;
 mod delaunay;
 mod error;
 mod exact;
@@ -19,6 +20,9 @@ mod predicates;
 mod sanity;
 mod weights;
 
+pub use coverage::{
+    Coverage, Suggestion, WorstPoint, coverage, suggest_next_pose, wilson_interval,
+};
 pub use error::{BuildError, QueryError};
 pub use locate::Locator;
 pub use options::{BuildOptions, Extrapolation};
