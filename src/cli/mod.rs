@@ -1,6 +1,7 @@
 //! The command line: `posespace [FILE]` opens the editor, subcommands work without a window.
 
 pub mod csv;
+pub mod inspect;
 pub mod weights;
 
 use clap::{Parser, Subcommand};
@@ -35,6 +36,8 @@ pub struct Cli {
 pub enum Command {
     /// Blendshape weights of query poses against sample poses, as CSV on stdout.
     Weights(weights::WeightsArgs),
+    /// What a mesh or project holds, and how well a project's poses cover their DOF box.
+    Inspect(inspect::InspectArgs),
 }
 
 /// An error to report on stderr, with the exit status it maps to.
@@ -103,6 +106,7 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Some(Command::Weights(args)) => weights::run(args, &mut Output::stdout()),
+        Some(Command::Inspect(args)) => inspect::run(args, &mut Output::stdout()),
         None => Err(CliError::input(
             "the editor is not part of this build yet; see `posespace --help`",
         )),
