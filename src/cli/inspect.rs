@@ -65,7 +65,7 @@ pub struct InspectArgs {
     /// Seed of the coverage estimate (the same seed gives the same figures).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Rounding step of the suggested next pose, degrees.
+    /// Rounding step of the suggested next pose, degrees (0: the exact corner of the DOF box).
     #[arg(long, value_name = "DEG", default_value_t = 5.0, value_parser = parse_step)]
     pub step: f64,
 }
