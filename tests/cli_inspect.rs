@@ -289,6 +289,8 @@ fn the_demo_is_inspected_without_a_file() {
     assert_eq!(arm["error"], Value::Null);
     assert_eq!(arm["space"]["samples"], 10);
     assert_eq!(arm["space"]["rank"], 3);
+    assert_eq!(arm["space"]["cospherical_cells"], 3);
+    assert_eq!(arm["space"]["symmetric"], true);
     let coverage = &arm["coverage"];
     let fraction = coverage["fraction"].as_f64().unwrap();
     assert!(fraction > 0.0 && fraction < 1.0, "{fraction}");

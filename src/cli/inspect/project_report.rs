@@ -81,8 +81,11 @@ pub struct SpaceEntry {
     pub simplices: usize,
     /// Delaunay cells.
     pub cells: usize,
-    /// Cells with more than `rank + 1` co-spherical samples, split symmetrically.
+    /// Cells with more than `rank + 1` co-spherical samples.
     pub cospherical_cells: usize,
+    /// Whether those cells were split symmetrically (false only for input so nearly co-spherical that
+    /// the split could not be made consistent; the plain triangulation is used then).
+    pub symmetric: bool,
     /// Centroids added by those splits.
     pub virtual_vertices: usize,
     /// Facets of the hull.
@@ -232,6 +235,7 @@ fn space_entry(space: &PoseSpace) -> SpaceEntry {
         simplices: space.num_simplices(),
         cells: cells.len(),
         cospherical_cells: cells.iter().filter(|c| c.len() > rank + 1).count(),
+        symmetric: space.is_symmetric(),
         virtual_vertices: space.num_virtual_vertices(),
         hull_facets: space.hull_facets().len(),
     }

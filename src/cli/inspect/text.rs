@@ -246,13 +246,18 @@ fn region_block(out: &mut String, region: &RegionReport) {
             out,
             "space",
             &format!(
-                "{}, rank {}, {}, {} ({} co-spherical, {}), {}",
+                "{}, rank {}, {}, {} ({} co-spherical, {}{}), {}",
                 plural(s.samples, "sample"),
                 s.rank,
                 count(s.simplices, "simplex", "simplices"),
                 plural(s.cells, "Delaunay cell"),
                 s.cospherical_cells,
                 count(s.virtual_vertices, "virtual vertex", "virtual vertices"),
+                if s.symmetric {
+                    ""
+                } else {
+                    ", not split symmetrically"
+                },
                 plural(s.hull_facets, "hull facet"),
             ),
         );
