@@ -3,6 +3,7 @@
 pub mod bake;
 pub mod csv;
 pub mod export;
+pub mod inspect;
 pub mod mirror;
 pub mod output;
 pub mod render;
@@ -40,6 +41,8 @@ pub struct Cli {
 pub enum Command {
     /// Blendshape weights of query poses against sample poses, as CSV on stdout.
     Weights(weights::WeightsArgs),
+    /// What a mesh or project holds, and how well a project's poses cover their DOF box.
+    Inspect(inspect::InspectArgs),
     /// A project's regions as setup JSON that a runtime evaluates without posespace.
     Export(export::ExportArgs),
     /// Per-frame shape weights of an animation (CSV of DOF values, or a glTF clip), as CSV.
@@ -143,6 +146,7 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Some(Command::Weights(args)) => weights::run(args, &mut Output::stdout()),
+        Some(Command::Inspect(args)) => inspect::run(args, &mut Output::stdout()),
         Some(Command::Export(args)) => export::run(args),
         Some(Command::Bake(args)) => bake::run(args, &mut Output::stdout()),
         Some(Command::Mirror(args)) => mirror::run(args),
