@@ -153,9 +153,11 @@ impl Complex {
             let mut low = (0usize, f64::INFINITY);
             for (i, &b) in bary[..=K].iter().enumerate() {
                 // Never step straight back: on degenerate input that could ping-pong forever.
-                let n = self.neighbor(s, i);
-                if b < low.1 && (n == NONE || n != previous) {
-                    low = (i, b);
+                if b < low.1 {
+                    let n = self.neighbor(s, i);
+                    if n == NONE || n != previous {
+                        low = (i, b);
+                    }
                 }
             }
             if low.1 >= -INSIDE_TOLERANCE {
