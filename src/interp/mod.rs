@@ -2,7 +2,9 @@
 //!
 //! Pure computation: this module reads no files and knows nothing of meshes, GPUs or widgets (a test
 //! checks its imports). [`PoseSpace::build`] triangulates the sample poses once; [`PoseSpace::weights`]
-//! and [`PoseSpace::evaluate`] turn a pose into blendshape weights by simplicial interpolation.
+//! and [`PoseSpace::evaluate`] turn a pose into blendshape weights by simplicial interpolation;
+//! [`Slice`] classifies a plane of the space for the view, and [`Rbf`] is the radial-basis baseline it
+//! is compared with.
 
 mod affine;
 mod cells;
@@ -16,11 +18,15 @@ mod nearest;
 mod options;
 mod pose_space;
 mod predicates;
+mod rbf;
 mod sanity;
+mod slice;
 mod weights;
 
 pub use error::{BuildError, QueryError};
 pub use locate::Locator;
 pub use options::{BuildOptions, Extrapolation};
 pub use pose_space::{Evaluation, Location, MAX_DOFS, POSE_TOLERANCE, PoseSpace, SimplexInfo};
+pub use rbf::{Rbf, RbfError, RbfKernel};
+pub use slice::{Segment, Slice, SliceError, SliceSpec, hull_section};
 pub use weights::{BatchWeights, Weights};

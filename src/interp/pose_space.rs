@@ -265,6 +265,30 @@ impl PoseSpace {
         }
     }
 
+    /// Where a normalised pose (finite, `dim` values) lands, without computing its weights: the
+    /// [`Location`] that [`Self::evaluate_normalized`] would report, for classifying many poses (a slice
+    /// of the space) cheaply.
+    pub fn locate_normalized(&self, u: &[f64], locator: &mut Locator) -> Location {
+        let Some(complex) = &self.complex else {
+            return Location::Single;
+        };
+        let k = complex.dim;
+        let mut z = [0.0; MAX_DIM];
+        let off_subspace = self.frame.project(u, &mut z[..k]).sqrt();
+        let landing = complex.locate(&z[..k], locator);
+        let distance = off_subspace.hypot(landing.outside.map_or(0.0, |(_, d)| d));
+        if distance <= POSE_TOLERANCE {
+            Location::Inside {
+                simplex: landing.simplex as usize,
+            }
+        } else {
+            Location::Outside {
+                simplex: landing.simplex as usize,
+                distance,
+            }
+        }
+    }
+
     /// Weights of many poses (`dim` values each, row-major, in the DOFs' units) into `out`, one row per
     /// pose. Each query starts from the grid of start simplices unless the previous query's simplex
     /// holds it, so both unrelated poses and ordered ones (an animation) are cheap; large batches use
