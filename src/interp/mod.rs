@@ -28,5 +28,5 @@ pub use locate::Locator;
 pub use options::{BuildOptions, Extrapolation};
 pub use pose_space::{Evaluation, Location, MAX_DOFS, POSE_TOLERANCE, PoseSpace, SimplexInfo};
 pub use rbf::{Rbf, RbfError, RbfKernel};
-pub use slice::{Segment, Slice, SliceError, SliceSpec, hull_section};
+pub use slice::{Segment, Slice, SliceError, SliceSpec, hull_section, simplex_section};
 pub use weights::{BatchWeights, Weights};

@@ -170,19 +170,60 @@ pub type Segment = [[f64; 2]; 2];
 /// gives the outline of that face, not its triangulation. Empty if the plane misses the hull or the
 /// arguments do not fit `space`.
 pub fn hull_section(space: &PoseSpace, origin: &[f64], axes: [usize; 2]) -> Vec<Segment> {
+    face_section(space, &space.hull_facets(), origin, axes)
+}
+
+/// The outline, in the plane through `origin` spanned by `axes`, of simplex `s`'s section: where the
+/// slice crosses the simplex (the cells it colours), for highlighting the active one.
+pub fn simplex_section(
+    space: &PoseSpace,
+    s: usize,
+    origin: &[f64],
+    axes: [usize; 2],
+) -> Vec<Segment> {
+    if s >= space.num_simplices() {
+        return Vec::new();
+    }
+    let vertices = space.simplex(s).vertices;
+    let faces: Vec<Vec<usize>> = (0..vertices.len())
+        .map(|skip| {
+            let mut f = vertices.clone();
+            f.remove(skip);
+            f
+        })
+        .collect();
+    face_section(space, &faces, origin, axes)
+}
+
+/// The section of a closed set of faces (vertex ids of the triangulation, `rank()` each) with the
+/// plane, as [`hull_section`] computes it for the hull facets.
+fn face_section(
+    space: &PoseSpace,
+    faces: &[Vec<usize>],
+    origin: &[f64],
+    axes: [usize; 2],
+) -> Vec<Segment> {
     let dim = space.dim();
     let [a, b] = axes;
     if origin.len() != dim || a == b || a >= dim || b >= dim {
         return Vec::new();
     }
     let total = space.num_samples() + space.num_virtual_vertices();
-    let vertices: Vec<Vec<f64>> = (0..total).map(|v| space.vertex_normalized(v)).collect();
+    let mut vertices: Vec<Vec<f64>> = vec![Vec::new(); total];
+    for &v in faces.iter().flatten() {
+        if v < total && vertices[v].is_empty() {
+            vertices[v] = space.vertex_normalized(v);
+        }
+    }
     let plane = Plane { origin, axes };
     // Segments keyed by the face they come from; faces met from two in-plane facets are interior.
     let mut found: Vec<(Vec<usize>, Segment, usize)> = Vec::new();
-    for (facet, ids) in space.hull_facets().into_iter().enumerate() {
+    for (facet, ids) in faces.iter().enumerate() {
+        if ids.iter().any(|&v| v >= total) {
+            continue;
+        }
         let mut local = Vec::new();
-        plane.section(&ids, &vertices, &mut local);
+        plane.section(ids, &vertices, &mut local);
         local.sort_by(|x, y| x.0.cmp(&y.0));
         local.dedup_by(|x, y| x.0 == y.0);
         for (key, segment) in local {
@@ -412,6 +453,29 @@ mod tests {
         assert!(has(&bottom, [1.0, 0.0], [0.0, 1.0]));
         // Above the apex: nothing.
         assert!(hull_section(&space, &[0.0, 0.0, 1.5], [0, 1]).is_empty());
+    }
+
+    #[test]
+    fn a_simplex_section_outlines_the_simplex() {
+        let space =
+            PoseSpace::build(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], &unit(2)).unwrap();
+        for s in 0..space.num_simplices() {
+            let outline = simplex_section(&space, s, &[0.5, 0.5], [0, 1]);
+            assert_eq!(outline.len(), 3, "{outline:?}");
+        }
+        assert!(simplex_section(&space, 99, &[0.5, 0.5], [0, 1]).is_empty());
+        // A tetrahedron cut through its middle: a triangle.
+        let tet = PoseSpace::build(
+            &[
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [0.0, 0.0, 1.0],
+            ],
+            &unit(3),
+        )
+        .unwrap();
+        assert_eq!(simplex_section(&tet, 0, &[0.0, 0.0, 0.25], [0, 1]).len(), 3);
     }
 
     #[test]
