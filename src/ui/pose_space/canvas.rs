@@ -1,0 +1,303 @@
+//! What every 2-D canvas of the view shares: the marks it drew (samples, the current pose) for hit
+//! testing, clicking a sample, dragging the pose, zooming and panning, and the sample tooltips.
+
+use super::PoseSpaceAction;
+use super::plane::{PlaneFrame, format_value, pan, zoom};
+use crate::rig::Region;
+use egui::{Color32, FontId, PointerButton, Pos2, Response, Stroke, Ui, Vec2};
+
+/// How close (points) the pointer must be to a mark to hit it.
+pub const HIT_RADIUS: f32 = 9.0;
+
+/// A sample as drawn this frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampleMark {
+    /// The sample index in the pose space.
+    pub sample: usize,
+    /// Its pose index in the region.
+    pub pose: usize,
+    /// Where it was drawn.
+    pub pos: Pos2,
+    /// How visible it is (1: on the plane; less when far from a slice).
+    pub alpha: f32,
+}
+
+/// The marks of the last frame, for hit testing and for tests that drive the view.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Marks {
+    /// The samples drawn.
+    pub samples: Vec<SampleMark>,
+    /// The current pose's marker.
+    pub marker: Option<Pos2>,
+}
+
+impl Marks {
+    /// The visible sample nearest `p` within [`HIT_RADIUS`].
+    pub fn sample_at(&self, p: Pos2) -> Option<SampleMark> {
+        self.samples
+            .iter()
+            .filter(|m| m.alpha > 0.2 && m.pos.distance(p) <= HIT_RADIUS)
+            .min_by(|a, b| a.pos.distance(p).total_cmp(&b.pos.distance(p)))
+            .copied()
+    }
+}
+
+/// Pointer handling of a plane canvas.
+pub struct PlaneInteraction<'a> {
+    /// The canvas's response (sensing clicks and drags).
+    pub response: &'a Response,
+    /// Its mapping.
+    pub frame: PlaneFrame,
+    /// What it drew.
+    pub marks: &'a Marks,
+    /// The DOFs the canvas's x (and y, if two) move.
+    pub axes: &'a [usize],
+    /// The region (for the DOFs' limits).
+    pub region: &'a Region,
+    /// The space's normalisation ranges.
+    pub ranges: &'a [(f64, f64)],
+}
+
+impl PlaneInteraction<'_> {
+    /// Handles this frame's clicks and drags: a click on a sample asks to go to its pose; a drag from the
+    /// pose marker moves the pose by the pointer's motion, a press elsewhere jumps it there and drags
+    /// on; a secondary drag pans, ctrl-scroll or pinch zooms, a double click resets the window.
+    /// `drag` holds the drag in progress between frames; `window` is updated by zoom and pan.
+    pub fn handle(
+        &self,
+        ui: &Ui,
+        drag: &mut Option<PoseDrag>,
+        window: &mut [(f64, f64); 2],
+        default_window: [(f64, f64); 2],
+        values: &mut [f64],
+    ) -> PoseSpaceAction {
+        let r = self.response;
+        let mut action = PoseSpaceAction::None;
+        let press = ui.input(|i| i.pointer.press_origin());
+        if r.drag_started_by(PointerButton::Primary)
+            && let Some(origin) = press
+        {
+            let on_marker = self
+                .marks
+                .marker
+                .is_some_and(|m| m.distance(origin) <= HIT_RADIUS);
+            *drag = if on_marker {
+                Some(PoseDrag {
+                    origin,
+                    start: self
+                        .axes
+                        .iter()
+                        .map(|&a| values.get(a).copied().unwrap_or(0.0))
+                        .collect(),
+                })
+            } else if self.marks.sample_at(origin).is_some() {
+                None
+            } else {
+                self.set(values, origin);
+                Some(PoseDrag {
+                    origin,
+                    start: self
+                        .axes
+                        .iter()
+                        .map(|&a| values.get(a).copied().unwrap_or(0.0))
+                        .collect(),
+                })
+            };
+        }
+        if r.dragged_by(PointerButton::Primary)
+            && let (Some(d), Some(p)) = (drag.as_ref(), r.interact_pointer_pos())
+        {
+            self.move_by(values, d, p);
+            action = PoseSpaceAction::Moved;
+        }
+        if r.drag_stopped() {
+            *drag = None;
+        }
+        if r.clicked()
+            && let Some(p) = r.interact_pointer_pos()
+        {
+            match self.marks.sample_at(p) {
+                Some(mark) => action = PoseSpaceAction::GoToPose(mark.pose),
+                None => {
+                    self.set(values, p);
+                    action = PoseSpaceAction::Moved;
+                }
+            }
+        }
+        if r.double_clicked() {
+            *window = default_window;
+        }
+        if r.dragged_by(PointerButton::Secondary) {
+            *window = pan(&self.frame, r.drag_delta());
+        }
+        if r.hovered() {
+            let factor = ui.input(|i| i.zoom_delta());
+            if (factor - 1.0).abs() > 1e-4
+                && let Some(p) = r.hover_pos()
+            {
+                *window = zoom(*window, f64::from(factor), self.frame.plane_pos(p));
+            }
+        }
+        action
+    }
+
+    /// Writes the DOF values at screen point `p` (clamped to the DOFs' limits).
+    fn set(&self, values: &mut [f64], p: Pos2) {
+        let u = self.frame.plane_pos(p);
+        for (k, &a) in self.axes.iter().enumerate() {
+            if let Some(&(lo, hi)) = self.ranges.get(a) {
+                self.write(values, a, lo + u[k] * (hi - lo));
+            }
+        }
+    }
+
+    /// Moves the values from where the drag started by the pointer's motion since (an axis the pointer
+    /// did not move along keeps its value exactly).
+    fn move_by(&self, values: &mut [f64], drag: &PoseDrag, p: Pos2) {
+        let from = self.frame.plane_pos(drag.origin);
+        let to = self.frame.plane_pos(p);
+        for (k, &a) in self.axes.iter().enumerate() {
+            if let (Some(&(lo, hi)), Some(&start)) = (self.ranges.get(a), drag.start.get(k)) {
+                self.write(values, a, start + (to[k] - from[k]) * (hi - lo));
+            }
+        }
+    }
+
+    fn write(&self, values: &mut [f64], a: usize, v: f64) {
+        let (Some(slot), Some(dof)) = (values.get_mut(a), self.region.dofs.get(a)) else {
+            return;
+        };
+        *slot = if dof.max > dof.min {
+            v.clamp(dof.min, dof.max)
+        } else {
+            v
+        };
+    }
+}
+
+/// A drag of the current pose in progress.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PoseDrag {
+    /// Where the pointer was pressed.
+    origin: Pos2,
+    /// The axes' DOF values then.
+    start: Vec<f64>,
+}
+
+/// Draws the samples: a dot in the shape's colour and, if `labels` (always for a sample that is on),
+/// the pose's name followed by its current weight; samples drawn at the same place (coincident in a
+/// projection) get their labels stacked.
+pub fn draw_samples(
+    painter: &egui::Painter,
+    marks: &Marks,
+    colors: &[Color32],
+    names: &dyn Fn(usize) -> String,
+    labels: bool,
+    weights: &dyn Fn(usize) -> f64,
+    ink: Color32,
+) {
+    let font = FontId::proportional(11.0);
+    let mono = FontId::monospace(11.0);
+    let color_of = |m: &SampleMark| colors.get(m.sample).copied().unwrap_or(Color32::GRAY);
+    for m in &marks.samples {
+        painter.circle(
+            m.pos,
+            5.0,
+            color_of(m).gamma_multiply(m.alpha),
+            Stroke::new(1.0, ink.gamma_multiply(0.8 * m.alpha)),
+        );
+    }
+    // Label groups: marks within a point or two of each other.
+    let mut order: Vec<&SampleMark> = marks.samples.iter().collect();
+    order.sort_by(|a, b| {
+        a.pos
+            .x
+            .total_cmp(&b.pos.x)
+            .then(a.pos.y.total_cmp(&b.pos.y))
+    });
+    let mut placed: Vec<(Pos2, usize)> = Vec::new();
+    for m in order {
+        let w = weights(m.sample);
+        if !(labels || w > 0.0) || m.alpha <= 0.3 {
+            continue;
+        }
+        let line = match placed.iter_mut().find(|(p, _)| p.distance(m.pos) < 2.0) {
+            Some((_, count)) => {
+                *count += 1;
+                *count - 1
+            }
+            None => {
+                placed.push((m.pos, 1));
+                0
+            }
+        };
+        let name = painter.layout_no_wrap(
+            names(m.pose),
+            font.clone(),
+            ink.gamma_multiply(0.9 * m.alpha),
+        );
+        let weight = (w > 0.0).then(|| {
+            painter.layout_no_wrap(
+                format!("{w:.2}"),
+                mono.clone(),
+                color_of(m).to_opaque().gamma_multiply(m.alpha),
+            )
+        });
+        let width = name.size().x + weight.as_ref().map_or(0.0, |g| g.size().x + 4.0);
+        // Right of the dot, or left of it where that would leave the canvas.
+        let y = m.pos.y - 8.0 + 12.0 * line as f32;
+        let x = if m.pos.x + 7.0 + width > painter.clip_rect().right() {
+            m.pos.x - 7.0 - width
+        } else {
+            m.pos.x + 7.0
+        };
+        let name_width = name.size().x;
+        painter.galley(Pos2::new(x, y), name, ink);
+        if let Some(g) = weight {
+            painter.galley(Pos2::new(x + name_width + 4.0, y), g, ink);
+        }
+    }
+}
+
+/// Draws the current pose's marker: a ring with a cross, hollow and orange when outside the hull.
+pub fn draw_marker(painter: &egui::Painter, p: Pos2, outside: bool, ink: Color32) {
+    let color = if outside {
+        Color32::from_rgb(255, 150, 40)
+    } else {
+        ink
+    };
+    painter.circle_stroke(p, 7.0, Stroke::new(2.0, color));
+    painter.line_segment(
+        [p - Vec2::X * 11.0, p - Vec2::X * 4.0],
+        Stroke::new(1.5, color),
+    );
+    painter.line_segment(
+        [p + Vec2::X * 4.0, p + Vec2::X * 11.0],
+        Stroke::new(1.5, color),
+    );
+    painter.line_segment(
+        [p - Vec2::Y * 11.0, p - Vec2::Y * 4.0],
+        Stroke::new(1.5, color),
+    );
+    painter.line_segment(
+        [p + Vec2::Y * 4.0, p + Vec2::Y * 11.0],
+        Stroke::new(1.5, color),
+    );
+}
+
+/// The tooltip of a sample: its pose's name, values and shape, and its weight now.
+pub fn sample_tooltip_ui(ui: &mut Ui, region: &Region, pose: usize, weight: f64) {
+    let Some(p) = region.poses.get(pose) else {
+        return;
+    };
+    ui.strong(&p.name);
+    for (dof, v) in region.dofs.iter().zip(&p.values) {
+        ui.label(format!("{} = {}", dof.name, format_value(*v)));
+    }
+    ui.label(match &p.shape {
+        Some(s) => format!("shape: {s}"),
+        None => "no shape".to_owned(),
+    });
+    ui.label(format!("weight now: {weight:.3}"));
+    ui.weak("click to go to this pose");
+}
