@@ -272,3 +272,74 @@ fn a_one_dof_region_gets_a_strip() {
         Some(&PoseSpaceAction::GoToPose(2))
     );
 }
+
+#[test]
+fn a_6d_region_works_in_every_mode() {
+    // 60 poses of 6 DOFs, pseudo-random (xorshift), each with its own shape but the first.
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let dofs = (0..6)
+        .map(|i| Dof {
+            name: format!("dof_{i}"),
+            joint: format!("joint_{}", i / 3),
+            channel: [Channel::RotateX, Channel::RotateY, Channel::RotateZ][i % 3],
+            rotation_order: Default::default(),
+            min: 0.0,
+            max: 90.0,
+            default: 0.0,
+        })
+        .collect();
+    let mut poses = vec![Pose {
+        name: "rest".into(),
+        values: vec![0.0; 6],
+        shape: None,
+        enabled: true,
+    }];
+    for i in 1..60 {
+        poses.push(Pose {
+            name: format!("pose_{i}"),
+            values: (0..6).map(|_| 90.0 * next()).collect(),
+            shape: Some(format!("body/shape_{i}")),
+            enabled: true,
+        });
+    }
+    let region = Region {
+        name: "body".into(),
+        dofs,
+        poses,
+        settings: Default::default(),
+    };
+    let start = vec![45.0, 40.0, 50.0, 45.0, 35.0, 45.0];
+    let mut h = harness(State::new(region, start.clone()));
+    for mode in [ViewMode::Projection, ViewMode::Slice, ViewMode::ThreeD] {
+        h.state_mut().view.mode = mode;
+        h.state_mut().view.axes = [1, 4, 2];
+        h.run();
+        assert!(h.state().view.marker_position().is_some(), "{mode:?}");
+        assert!(h.state().view.sample_position(7).is_some(), "{mode:?}");
+    }
+    h.state_mut().view.mode = ViewMode::Slice;
+    for _ in 0..1000 {
+        if h.state().view.last_slice_millis().is_some() && !h.state().view.is_computing() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+        h.step();
+    }
+    assert!(
+        h.state().view.last_slice_millis().is_some(),
+        "no slice arrived"
+    );
+    let marker = h.state().view.marker_position().unwrap();
+    drag(&mut h, marker, marker + Vec2::new(20.0, 20.0));
+    let v = &h.state().values;
+    assert!(v[1] > start[1] && v[4] < start[4], "x right, y down: {v:?}");
+    for i in [0, 2, 3, 5] {
+        assert_eq!(v[i], start[i], "held DOF {i} moved");
+    }
+}

@@ -199,10 +199,11 @@ pub fn draw_samples(
     let font = FontId::proportional(11.0);
     let mono = FontId::monospace(11.0);
     let color_of = |m: &SampleMark| colors.get(m.sample).copied().unwrap_or(Color32::GRAY);
+    let radius = if marks.samples.len() > 40 { 3.5 } else { 5.0 };
     for m in &marks.samples {
         painter.circle(
             m.pos,
-            5.0,
+            radius,
             color_of(m).gamma_multiply(m.alpha),
             Stroke::new(1.0, ink.gamma_multiply(0.8 * m.alpha)),
         );

@@ -204,11 +204,14 @@ impl Curves {
         if self.requested.as_ref() != Some(&key) {
             self.requested = Some(key.clone());
             let model = Arc::clone(input.model);
-            if let Some(done) = self.worker.submit(ctx, move || compute(&model, key, x)) {
+            if let Some(done) = self
+                .worker
+                .submit(ctx, move |p| p.emit(compute(&model, key, x)))
+            {
                 self.shown = Some(done);
             }
         }
-        if let Some(done) = self.worker.poll() {
+        if let Some(done) = self.worker.poll().pop() {
             self.shown = Some(done);
         }
     }

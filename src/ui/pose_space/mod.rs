@@ -768,6 +768,13 @@ fn status_ui(ui: &mut Ui, view: &PoseSpaceView, scene: &Scene<'_>) {
         ui.label(location_text(scene, location));
     }
     let d = scene.model.space.dim();
+    let projecting = d == 2 || (d > 2 && view.mode != ViewMode::Slice);
+    if projecting && scene.model.edges().is_none() {
+        ui.weak(format!(
+            "{} simplices: too many edges to draw; showing the active simplex's",
+            scene.model.space.num_simplices()
+        ));
+    }
     let slicing = d == 2 || (d > 2 && view.mode == ViewMode::Slice);
     if slicing {
         let ranges = scene.ranges();

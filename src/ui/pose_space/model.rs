@@ -9,7 +9,7 @@ use std::hash::{DefaultHasher, Hash, Hasher};
 use std::sync::{Arc, OnceLock};
 
 /// Most unique edges the view collects (and draws); beyond it only the active simplex's are drawn.
-pub const MAX_EDGES: usize = 20_000;
+pub const MAX_EDGES: usize = 6_000;
 
 /// The Gaussian baseline's shape parameter, in normalised units (ε = 1, as in the scipy comparison).
 pub const GAUSSIAN_EPSILON: f64 = 1.0;

@@ -1,12 +1,13 @@
 //! Slice mode's picture: the grid of the plane through the current pose classified on a worker thread
-//! (each cell shaded by its simplex, darkened outside the hull by the distance), shown as a texture,
-//! with the exact section of the hull boundary and the outline of the active simplex.
+//! (each cell shaded by its simplex, darkened outside the hull by the distance; a quarter-resolution
+//! preview first), shown as a texture, with the exact section of the hull boundary and the outline of
+//! the active simplex.
 
 use super::colors::cell_color;
 use super::model::Model;
 use super::plane::PlaneFrame;
-use super::worker::Worker;
-use crate::interp::{Segment, Slice, SliceSpec, hull_section, simplex_section};
+use super::worker::{Progress, Worker};
+use crate::interp::{PoseSpace, Segment, Slice, SliceSpec, hull_section, simplex_section};
 use egui::{Color32, ColorImage, Painter, Rect, Stroke, TextureHandle, TextureOptions, pos2};
 use std::sync::Arc;
 use std::time::Instant;
@@ -28,6 +29,8 @@ struct SliceResult {
     key: SliceKey,
     image: ColorImage,
     hull: Vec<Segment>,
+    /// A quick low-resolution preview; the full slice follows unless superseded.
+    coarse: bool,
     millis: f64,
 }
 
@@ -36,6 +39,7 @@ struct Shown {
     key: SliceKey,
     texture: TextureHandle,
     hull: Vec<Segment>,
+    coarse: bool,
 }
 
 /// Slice mode's state: the worker, what was last asked of it, and what is on screen.
@@ -43,7 +47,7 @@ pub(crate) struct SliceLayer {
     worker: Worker<SliceResult>,
     requested: Option<SliceKey>,
     shown: Option<Shown>,
-    /// Milliseconds the last slice took on the worker (classification, image and hull section).
+    /// Milliseconds the last full slice took on the worker (classification, image and hull section).
     pub last_millis: Option<f64>,
 }
 
@@ -58,35 +62,95 @@ impl Default for SliceLayer {
     }
 }
 
-/// Classifies the slice and paints its image (row 0 of the image is the top: the high end of y).
-fn compute(space: &crate::interp::PoseSpace, key: SliceKey, origin: Vec<f64>) -> SliceResult {
-    let start = Instant::now();
-    let spec = SliceSpec {
-        origin: origin.clone(),
-        axes: key.axes,
-        window: key.window,
-        size: [key.size, key.size],
-    };
-    let n = key.size;
-    let image = match Slice::classify(space, spec) {
-        Ok(slice) => {
-            let cells = slice.cells();
-            let mut pixels = Vec::with_capacity(n * n);
-            for img_row in 0..n {
-                let row = n - 1 - img_row;
-                pixels.extend(cells[row * n..(row + 1) * n].iter().map(|&c| cell_color(c)));
-            }
-            ColorImage::new([n, n], pixels)
+/// Grids at least this fine get a preview at a quarter of the resolution first.
+const PREVIEW_FROM: usize = 64;
+
+/// Classifies an `n × n` grid, in horizontal bands on up to `threads` threads (each band walks its rows
+/// in a serpentine with its own locator), and paints it (image row 0 is the top: the high end of y).
+fn classify_image(
+    space: &PoseSpace,
+    origin: &[f64],
+    axes: [usize; 2],
+    window: [(f64, f64); 2],
+    n: usize,
+) -> ColorImage {
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |t| t.get())
+        .clamp(1, 4)
+        .min(n.div_ceil(16));
+    let per = n.div_ceil(threads);
+    let (y0, y1) = window[1];
+    let band = |first: usize| -> Vec<Color32> {
+        let rows = per.min(n - first);
+        let at = |r: usize| y0 + (y1 - y0) * r as f64 / n as f64;
+        let spec = SliceSpec {
+            origin: origin.to_vec(),
+            axes,
+            window: [window[0], (at(first), at(first + rows))],
+            size: [n, rows],
+        };
+        match Slice::classify(space, spec) {
+            Ok(slice) => slice.cells().iter().map(|&c| cell_color(c)).collect(),
+            Err(_) => vec![Color32::TRANSPARENT; n * rows],
         }
-        Err(_) => ColorImage::filled([1, 1], Color32::TRANSPARENT),
     };
-    let hull = hull_section(space, &origin, key.axes);
-    SliceResult {
+    let firsts: Vec<usize> = (0..n).step_by(per).collect();
+    let bands: Vec<Vec<Color32>> = if firsts.len() == 1 {
+        vec![band(0)]
+    } else {
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = firsts
+                .iter()
+                .map(|&f| scope.spawn(move || band(f)))
+                .collect();
+            handles
+                .into_iter()
+                .zip(&firsts)
+                .map(|(h, &f)| {
+                    h.join()
+                        .unwrap_or_else(|_| vec![Color32::TRANSPARENT; n * per.min(n - f)])
+                })
+                .collect()
+        })
+    };
+    // Bands hold rows bottom-up; the image wants them top-down.
+    let rows: Vec<&[Color32]> = bands.iter().flat_map(|b| b.chunks_exact(n)).collect();
+    let pixels = rows.iter().rev().flat_map(|r| r.iter().copied()).collect();
+    ColorImage::new([n, n], pixels)
+}
+
+/// The slice job: a coarse preview (unless the grid is small), then, if no newer pose is waiting, the
+/// full slice with the hull's section.
+fn compute(
+    space: &PoseSpace,
+    key: SliceKey,
+    origin: &[f64],
+    progress: &mut Progress<'_, SliceResult>,
+) {
+    let start = Instant::now();
+    let n = key.size;
+    if n >= PREVIEW_FROM {
+        progress.emit(SliceResult {
+            key: key.clone(),
+            image: classify_image(space, origin, key.axes, key.window, n / 4),
+            hull: hull_section(space, origin, key.axes),
+            coarse: true,
+            millis: start.elapsed().as_secs_f64() * 1e3,
+        });
+        if progress.superseded() {
+            return;
+        }
+    }
+    let start = Instant::now();
+    let image = classify_image(space, origin, key.axes, key.window, n);
+    let hull = hull_section(space, origin, key.axes);
+    progress.emit(SliceResult {
         key,
         image,
         hull,
+        coarse: false,
         millis: start.elapsed().as_secs_f64() * 1e3,
-    }
+    });
 }
 
 impl SliceLayer {
@@ -117,38 +181,46 @@ impl SliceLayer {
             let origin = u.to_vec();
             if let Some(done) = self
                 .worker
-                .submit(ctx, move || compute(&space, key, origin))
+                .submit(ctx, move |p| compute(&space, key, &origin, p))
             {
                 self.take(ctx, done);
             }
         }
-        if let Some(done) = self.worker.poll() {
+        for done in self.worker.poll() {
             self.take(ctx, done);
         }
     }
 
     fn take(&mut self, ctx: &egui::Context, done: SliceResult) {
-        self.last_millis = Some(done.millis);
+        if !done.coarse {
+            self.last_millis = Some(done.millis);
+        }
         let options = TextureOptions::NEAREST;
         match &mut self.shown {
             Some(shown) => {
                 shown.texture.set(done.image, options);
                 shown.key = done.key;
                 shown.hull = done.hull;
+                shown.coarse = done.coarse;
             }
             None => {
                 self.shown = Some(Shown {
                     texture: ctx.load_texture("pose space slice", done.image, options),
                     key: done.key,
                     hull: done.hull,
+                    coarse: done.coarse,
                 });
             }
         }
     }
 
-    /// Whether the slice on screen is older than the one asked for.
+    /// Whether the slice on screen is older or coarser than the one asked for.
     pub fn is_stale(&self) -> bool {
-        self.worker.is_busy()
+        match (&self.shown, &self.requested) {
+            (Some(shown), Some(requested)) => shown.coarse || &shown.key != requested,
+            (None, requested) => requested.is_some(),
+            (Some(_), None) => false,
+        }
     }
 
     /// Paints the slice: the cells and the hull's section. Shows nothing for a slice of other axes or

@@ -1,19 +1,39 @@
 //! A background thread that runs only the latest job: while it computes, newer submissions replace the
-//! queued one, so a slider drag costs at most one job behind and never stalls a frame.
+//! queued one, so a slider drag costs at most one job behind and never stalls a frame. A job may send
+//! several results (a coarse one first) and can ask whether it has been superseded, to stop early.
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
 
-type Job<T> = Box<dyn FnOnce() -> T + Send>;
+/// What a job is given: a way to send a result, and whether a newer job is waiting.
+pub(crate) struct Progress<'a, T> {
+    emit: &'a mut dyn FnMut(T),
+    superseded: &'a dyn Fn() -> bool,
+}
 
-/// One worker thread (started on first use) and the newest result it sent back.
+impl<T> Progress<'_, T> {
+    /// Sends a result back (the UI shows the newest).
+    pub fn emit(&mut self, result: T) {
+        (self.emit)(result);
+    }
+
+    /// Whether a newer job has been submitted: the rest of this one is wasted work.
+    pub fn superseded(&self) -> bool {
+        (self.superseded)()
+    }
+}
+
+type Job<T> = Box<dyn FnOnce(&mut Progress<'_, T>) + Send>;
+
+/// One worker thread (started on first use) and the results it sends back.
 pub(crate) struct Worker<T> {
     name: &'static str,
     jobs: Option<Sender<(u64, Job<T>)>>,
-    results: Option<Receiver<(u64, T)>>,
+    results: Option<Receiver<T>>,
+    latest: Arc<AtomicU64>,
     /// Whether starting the thread failed: jobs then run on the caller's thread.
     inline: bool,
-    submitted: u64,
-    received: u64,
 }
 
 impl<T: Send + 'static> Worker<T> {
@@ -23,47 +43,52 @@ impl<T: Send + 'static> Worker<T> {
             name,
             jobs: None,
             results: None,
+            latest: Arc::new(AtomicU64::new(0)),
             inline: false,
-            submitted: 0,
-            received: 0,
         }
     }
 
-    /// Queues `job`, dropping any job still queued. Returns its result at once only where no thread
-    /// could be started (then the job ran here); otherwise [`Worker::poll`] delivers it and `ctx` is
-    /// asked to repaint.
+    /// Queues `job`, dropping any job still queued. Returns its last result at once only where no
+    /// thread could be started (then the job ran here); otherwise [`Worker::poll`] delivers its results
+    /// and `ctx` is asked to repaint for each.
     pub fn submit(
         &mut self,
         ctx: &egui::Context,
-        job: impl FnOnce() -> T + Send + 'static,
+        job: impl FnOnce(&mut Progress<'_, T>) + Send + 'static,
     ) -> Option<T> {
-        self.submitted += 1;
+        let generation = self.latest.fetch_add(1, Ordering::SeqCst) + 1;
         if self.jobs.is_none() && !self.inline {
             self.start(ctx);
         }
         let boxed: Job<T> = Box::new(job);
-        if let Some(jobs) = &self.jobs {
-            match jobs.send((self.submitted, boxed)) {
+        let boxed = match &self.jobs {
+            Some(jobs) => match jobs.send((generation, boxed)) {
                 Ok(()) => return None,
+                // The thread is gone (a job panicked): run here from now on.
                 Err(failed) => {
-                    // The thread is gone (a job panicked): run here from now on.
                     self.jobs = None;
                     self.results = None;
                     self.inline = true;
-                    let (_, job) = failed.0;
-                    self.received = self.submitted;
-                    return Some(job());
+                    failed.0.1
                 }
-            }
-        }
-        self.received = self.submitted;
-        Some(boxed())
+            },
+            None => boxed,
+        };
+        let mut last = None;
+        let mut emit = |r: T| last = Some(r);
+        let never = || false;
+        boxed(&mut Progress {
+            emit: &mut emit,
+            superseded: &never,
+        });
+        last
     }
 
     fn start(&mut self, ctx: &egui::Context) {
         let (job_tx, job_rx) = channel::<(u64, Job<T>)>();
-        let (result_tx, result_rx) = channel::<(u64, T)>();
+        let (result_tx, result_rx) = channel::<T>();
         let ctx = ctx.clone();
+        let latest = Arc::clone(&self.latest);
         let spawned = std::thread::Builder::new()
             .name(self.name.to_owned())
             .spawn(move || {
@@ -77,10 +102,16 @@ impl<T: Send + 'static> Worker<T> {
                         }
                     }
                     let (generation, job) = next;
-                    if result_tx.send((generation, job())).is_err() {
-                        return;
-                    }
-                    ctx.request_repaint();
+                    let mut emit = |r: T| {
+                        if result_tx.send(r).is_ok() {
+                            ctx.request_repaint();
+                        }
+                    };
+                    let superseded = || latest.load(Ordering::SeqCst) > generation;
+                    job(&mut Progress {
+                        emit: &mut emit,
+                        superseded: &superseded,
+                    });
                 }
             });
         match spawned {
@@ -92,20 +123,12 @@ impl<T: Send + 'static> Worker<T> {
         }
     }
 
-    /// The newest result that arrived since the last call, if any.
-    pub fn poll(&mut self) -> Option<T> {
-        let results = self.results.as_ref()?;
-        let mut newest = None;
-        while let Ok((generation, result)) = results.try_recv() {
-            self.received = generation;
-            newest = Some(result);
-        }
-        newest
-    }
-
-    /// Whether a submitted job's result has not arrived yet.
-    pub fn is_busy(&self) -> bool {
-        self.received < self.submitted
+    /// The results that arrived since the last call, oldest first.
+    pub fn poll(&mut self) -> Vec<T> {
+        self.results
+            .as_ref()
+            .map(|r| r.try_iter().collect())
+            .unwrap_or_default()
     }
 }
 
@@ -115,37 +138,33 @@ mod tests {
     use super::*;
     use std::time::{Duration, Instant};
 
-    fn wait<T: Send + 'static>(worker: &mut Worker<T>) -> T {
+    #[test]
+    fn the_latest_job_wins_and_older_ones_see_they_are_superseded() {
+        let ctx = egui::Context::default();
+        let mut worker = Worker::new("test worker");
+        let started = Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let flag = Arc::clone(&started);
+        let first = worker.submit(&ctx, move |p| {
+            flag.store(true, Ordering::SeqCst);
+            std::thread::sleep(Duration::from_millis(50));
+            let stopped = p.superseded();
+            p.emit((1, stopped));
+        });
+        assert!(first.is_none(), "a thread runs the job");
+        while !started.load(Ordering::SeqCst) {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        for i in 2..=5 {
+            worker.submit(&ctx, move |p| p.emit((i, p.superseded())));
+        }
         let start = Instant::now();
-        loop {
-            if let Some(r) = worker.poll() {
-                return r;
-            }
+        let mut seen = Vec::new();
+        while !seen.iter().any(|&(i, _)| i == 5) {
+            seen.extend(worker.poll());
             assert!(start.elapsed() < Duration::from_secs(10), "no result");
             std::thread::sleep(Duration::from_millis(1));
         }
-    }
-
-    #[test]
-    fn the_latest_job_wins() {
-        let ctx = egui::Context::default();
-        let mut worker = Worker::new("test worker");
-        assert!(
-            worker
-                .submit(&ctx, || {
-                    std::thread::sleep(Duration::from_millis(50));
-                    1
-                })
-                .is_none()
-        );
-        for i in 2..=5 {
-            worker.submit(&ctx, move || i);
-        }
-        assert!(worker.is_busy());
-        let mut last = wait(&mut worker);
-        while worker.is_busy() {
-            last = wait(&mut worker);
-        }
-        assert_eq!(last, 5);
+        // Job 1 ran (it had started), knew it was superseded; 2 to 4 were dropped unrun.
+        assert_eq!(seen, vec![(1, true), (5, false)]);
     }
 }
