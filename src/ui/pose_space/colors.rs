@@ -55,16 +55,36 @@ pub fn outside_strength(distance: f64) -> f32 {
 /// The dark tint that outside cells fade towards.
 pub const OUTSIDE_TINT: Color32 = Color32::from_rgb(40, 22, 48);
 
-/// The colour of a slice cell: its simplex's colour inside; outside, the colour of the simplex holding
-/// the nearest hull point, darkened towards [`OUTSIDE_TINT`] with the distance.
-pub fn cell_color(location: Location) -> Color32 {
-    match location {
-        Location::Single => Color32::from_gray(90),
-        Location::Inside { simplex } => simplex_color(simplex),
-        Location::Outside { simplex, distance } => {
-            let base = simplex_color(simplex).gamma_multiply(0.55).to_opaque();
-            base.lerp_to_gamma(OUTSIDE_TINT, 0.35 + 0.65 * outside_strength(distance))
+/// The colours of slice cells: a cell's simplex's colour inside; outside, the colour of the simplex
+/// holding the nearest hull point, darkened towards [`OUTSIDE_TINT`] with the distance. Remembers each
+/// simplex's colours (the colour conversions would otherwise dominate a slice's cost).
+#[derive(Default)]
+pub struct CellPalette {
+    /// Per simplex: its colour inside, and the darkened base outside.
+    cache: Vec<Option<(Color32, Color32)>>,
+}
+
+impl CellPalette {
+    /// The colour of a cell at `location`.
+    pub fn color(&mut self, location: Location) -> Color32 {
+        match location {
+            Location::Single => Color32::from_gray(90),
+            Location::Inside { simplex } => self.simplex(simplex).0,
+            Location::Outside { simplex, distance } => self
+                .simplex(simplex)
+                .1
+                .lerp_to_gamma(OUTSIDE_TINT, 0.35 + 0.65 * outside_strength(distance)),
         }
+    }
+
+    fn simplex(&mut self, s: usize) -> (Color32, Color32) {
+        if s >= self.cache.len() {
+            self.cache.resize(s + 1, None);
+        }
+        *self.cache[s].get_or_insert_with(|| {
+            let inside = simplex_color(s);
+            (inside, inside.gamma_multiply(0.55).to_opaque())
+        })
     }
 }
 
@@ -81,16 +101,17 @@ mod tests {
 
     #[test]
     fn farther_outside_is_darker() {
-        let near = cell_color(Location::Outside {
+        let mut palette = CellPalette::default();
+        let near = palette.color(Location::Outside {
             simplex: 2,
             distance: 0.01,
         });
-        let far = cell_color(Location::Outside {
+        let far = palette.color(Location::Outside {
             simplex: 2,
             distance: 0.5,
         });
         let brightness = |c: Color32| c.r() as u32 + c.g() as u32 + c.b() as u32;
         assert!(brightness(far) < brightness(near));
-        assert!(brightness(near) < brightness(cell_color(Location::Inside { simplex: 2 })));
+        assert!(brightness(near) < brightness(palette.color(Location::Inside { simplex: 2 })));
     }
 }

@@ -3,7 +3,7 @@
 //! preview first), shown as a texture, with the exact section of the hull boundary and the outline of
 //! the active simplex.
 
-use super::colors::cell_color;
+use super::colors::CellPalette;
 use super::model::Model;
 use super::plane::PlaneFrame;
 use super::worker::{Progress, Worker};
@@ -90,7 +90,10 @@ fn classify_image(
             size: [n, rows],
         };
         match Slice::classify(space, spec) {
-            Ok(slice) => slice.cells().iter().map(|&c| cell_color(c)).collect(),
+            Ok(slice) => {
+                let mut palette = CellPalette::default();
+                slice.cells().iter().map(|&c| palette.color(c)).collect()
+            }
             Err(_) => vec![Color32::TRANSPARENT; n * rows],
         }
     };

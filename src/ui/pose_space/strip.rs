@@ -1,7 +1,7 @@
 //! The 1-D strip, for a region with a single DOF: the samples on a line, each segment between them (a
 //! simplex) in its colour, the outside darkened by the distance, and the current pose.
 
-use super::colors::cell_color;
+use super::colors::CellPalette;
 use super::model::Model;
 use super::plane::PlaneFrame;
 use crate::interp::Locator;
@@ -14,6 +14,7 @@ const CELLS: usize = 160;
 pub fn paint(painter: &Painter, frame: &PlaneFrame, model: &Model) {
     let (lo, hi) = frame.window[0];
     let mut locator = Locator::default();
+    let mut palette = CellPalette::default();
     let band = frame
         .rect
         .shrink2(egui::vec2(0.0, frame.rect.height() * 0.3));
@@ -28,7 +29,7 @@ pub fn paint(painter: &Painter, frame: &PlaneFrame, model: &Model) {
         painter.rect_filled(
             Rect::from_min_max(pos2(a, band.top()), pos2(b + 0.5, band.bottom())),
             0.0,
-            cell_color(location),
+            palette.color(location),
         );
     }
 }
