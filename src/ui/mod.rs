@@ -14,6 +14,7 @@ mod jobs;
 mod menu;
 mod messages;
 mod modals;
+pub mod pose_space;
 mod regions;
 mod shortcuts;
 mod status;
