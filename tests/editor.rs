@@ -64,6 +64,30 @@ fn moving_a_slider_changes_the_weights() {
 }
 
 #[test]
+fn the_pose_option_opens_the_editor_posed_and_names_a_bad_setting() {
+    let config = tempfile::tempdir().unwrap().keep();
+    let options = EditorOptions {
+        config_dir: Some(config),
+        pose: vec!["arm/elbow_flex=90".into(), "arm/wrist=10".into()],
+        ..EditorOptions::default()
+    };
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1440.0, 880.0))
+        .wgpu()
+        .build_eframe(|cc| EditorApp::new(cc, options));
+    settle(&mut harness);
+    assert_eq!(harness.state().values[0][2], 90.0);
+    assert!((weight_of_pose(harness.state(), "elbow_90") - 1.0).abs() < 1e-12);
+    let messages = &harness.state().messages;
+    assert!(
+        messages.iter().any(|m| m.error
+            && m.text.contains("arm/wrist=10")
+            && m.text.contains("no DOF 'wrist'")),
+        "{messages:?}"
+    );
+}
+
+#[test]
 fn adding_a_pose_shows_it_and_undo_takes_it_back() {
     let mut harness = editor();
     settle(&mut harness);

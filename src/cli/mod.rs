@@ -34,6 +34,10 @@ pub struct Cli {
     /// Close the editor after this many frames (exit status 0).
     #[arg(long, value_name = "N")]
     pub exit_after_frames: Option<u64>,
+    /// Open the editor with a DOF at this value, in the DOF's units (degrees for rotations).
+    /// Repeatable.
+    #[arg(long = "pose", value_name = "REGION/DOF=VALUE")]
+    pub pose: Vec<String>,
 }
 
 /// The subcommands.
@@ -131,6 +135,7 @@ fn run_editor(cli: &Cli) -> Result<(), CliError> {
         file: cli.file.clone(),
         screenshot: cli.screenshot.clone(),
         exit_after_frames: cli.exit_after_frames,
+        pose: cli.pose.clone(),
         failed: failed.clone(),
         config_dir: None,
     };

@@ -37,39 +37,8 @@ pub struct RenderArgs {
 
 /// Parses `REGION/DOF=VALUE` against the project into `(region, dof, value)`.
 pub fn parse_pose(project: &Project, text: &str) -> Result<(usize, usize, f64), CliError> {
-    let bad = |why: String| CliError::input(format!("--pose '{text}': {why}"));
-    let (name, value) = text
-        .split_once('=')
-        .ok_or_else(|| bad("expected REGION/DOF=VALUE".into()))?;
-    let (region_name, dof_name) = name
-        .split_once('/')
-        .ok_or_else(|| bad("expected REGION/DOF=VALUE".into()))?;
-    let region = project.region_index(region_name.trim()).ok_or_else(|| {
-        let names: Vec<&str> = project.regions.iter().map(|r| r.name.as_str()).collect();
-        bad(format!(
-            "no region '{region_name}' (the project has {})",
-            names.join(", ")
-        ))
-    })?;
-    let dofs = &project.regions[region].dofs;
-    let dof = dofs
-        .iter()
-        .position(|d| d.name == dof_name.trim())
-        .ok_or_else(|| {
-            let names: Vec<&str> = dofs.iter().map(|d| d.name.as_str()).collect();
-            bad(format!(
-                "region '{region_name}' has no DOF '{dof_name}' (it has {})",
-                names.join(", ")
-            ))
-        })?;
-    let value: f64 = value
-        .trim()
-        .parse()
-        .map_err(|_| bad(format!("'{value}' is not a number")))?;
-    if !value.is_finite() {
-        return Err(bad(format!("'{value}' is not a finite number")));
-    }
-    Ok((region, dof, value))
+    crate::rig::parse_dof_setting(project, text)
+        .map_err(|why| CliError::input(format!("--pose {why}")))
 }
 
 fn parse_size(text: &str) -> Result<[u32; 2], CliError> {

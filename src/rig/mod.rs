@@ -12,6 +12,7 @@ pub mod mirror;
 pub mod posing;
 pub mod project;
 pub mod region;
+pub mod symmetry;
 pub mod validate;
 
 pub use bake::{BakeError, Baker, default_frame};
@@ -23,7 +24,7 @@ pub use export::{RegionSetup, SetupError, export_all, export_region};
 pub use file::{
     LoadedProject, ProjectError, load_project, parse_project, read_project, save_project,
 };
-pub use posing::{dof_values, linked_dofs, pose_locals};
+pub use posing::{dof_values, linked_dofs, parse_dof_setting, pose_locals};
 pub use project::{FORMAT, Project, VERSION, migrate};
 pub use region::{Dof, ExtrapolationSetting, Pose, Region, RegionSettings};
 pub use validate::{Problem, validate};

@@ -92,3 +92,41 @@ pub fn linked_dofs(project: &Project) -> Vec<Vec<DofRef>> {
         .filter(|g| g.len() > 1)
         .collect()
 }
+
+/// Parses a DOF setting `REGION/DOF=VALUE` (the DOF's units: degrees for rotations) against the
+/// project into `(region, dof, value)`; the error names the text and what is wrong with it.
+pub fn parse_dof_setting(project: &Project, text: &str) -> Result<(usize, usize, f64), String> {
+    let bad = |why: String| format!("'{text}': {why}");
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| bad("expected REGION/DOF=VALUE".into()))?;
+    let (region_name, dof_name) = name
+        .split_once('/')
+        .ok_or_else(|| bad("expected REGION/DOF=VALUE".into()))?;
+    let region = project.region_index(region_name.trim()).ok_or_else(|| {
+        let names: Vec<&str> = project.regions.iter().map(|r| r.name.as_str()).collect();
+        bad(format!(
+            "no region '{region_name}' (the project has {})",
+            names.join(", ")
+        ))
+    })?;
+    let dofs = &project.regions[region].dofs;
+    let dof = dofs
+        .iter()
+        .position(|d| d.name == dof_name.trim())
+        .ok_or_else(|| {
+            let names: Vec<&str> = dofs.iter().map(|d| d.name.as_str()).collect();
+            bad(format!(
+                "region '{region_name}' has no DOF '{dof_name}' (it has {})",
+                names.join(", ")
+            ))
+        })?;
+    let value: f64 = value
+        .trim()
+        .parse()
+        .map_err(|_| bad(format!("'{value}' is not a number")))?;
+    if !value.is_finite() {
+        return Err(bad(format!("'{value}' is not a finite number")));
+    }
+    Ok((region, dof, value))
+}

@@ -4,8 +4,11 @@ use super::autosave;
 use super::config::{recent_files, remember_recent};
 use super::document::{Document, absolute};
 use super::history::History;
-use super::jobs::{DialogPurpose, JobDone, Jobs, file_dialog};
+use super::jobs::{CoverageReport, DialogPurpose, JobDone, Jobs, file_dialog};
 use super::modals::Modal;
+use super::pose_space::{
+    PoseSpaceAction, PoseSpaceInput, PoseSpaceView, pose_space_view_ui, weight_curves_ui,
+};
 use super::viewport::Viewport;
 use crate::interp::Evaluation;
 use crate::mesh::{MeshAsset, ScenePose};
@@ -30,6 +33,8 @@ pub struct EditorOptions {
     pub screenshot: Option<PathBuf>,
     /// Close after this many frames.
     pub exit_after_frames: Option<u64>,
+    /// DOF settings `REGION/DOF=VALUE` to pose the rig with once the file has opened.
+    pub pose: Vec<String>,
     /// Set when the screenshot could not be written (the process then exits with status 1).
     pub failed: Arc<AtomicBool>,
     /// The editor's own folder (recent files, autosave of a never-saved project); default
@@ -96,6 +101,12 @@ pub struct EditorApp {
     screenshot: Option<Receiver<Arc<egui::ColorImage>>>,
     last_autosave: Option<(Instant, u64)>,
     close_confirmed: bool,
+    /// The pose-space view's state.
+    pub pose_space: PoseSpaceView,
+    coverage: Option<(u64, usize, Box<CoverageReport>)>,
+    coverage_requested: Option<(u64, usize)>,
+    /// `EditorOptions::pose`, applied once nothing is loading.
+    pending_pose: Vec<String>,
 }
 
 impl EditorApp {
@@ -118,6 +129,7 @@ impl EditorApp {
             ),
         };
         let viewport = Viewport::new(render_state, &doc.asset);
+        let pending_pose = options.pose.clone();
         let mut app = Self {
             values: doc
                 .project
@@ -151,8 +163,12 @@ impl EditorApp {
             screenshot: None,
             last_autosave: None,
             close_confirmed: false,
+            pose_space: PoseSpaceView::default(),
+            coverage: None,
+            coverage_requested: None,
+            pending_pose,
         };
-        app.viewport.reset_view(16.0 / 9.0);
+        app.viewport.reset_view();
         if let Some(e) = startup_error {
             app.error(e);
         }
@@ -197,6 +213,94 @@ impl EditorApp {
             _ => self.doc.path.clone(),
         };
         file_dialog(&mut self.jobs, ctx, purpose, suggested);
+    }
+
+    /// The coverage of the selected region, once measured for the current pose spaces.
+    pub fn coverage_report(&self) -> Option<&CoverageReport> {
+        match &self.coverage {
+            Some((revision, region, report))
+                if *revision == self.driver_revision && *region == self.region =>
+            {
+                Some(report)
+            }
+            _ => None,
+        }
+    }
+
+    /// Measures the selected region's coverage on a thread when the pose spaces changed.
+    fn request_coverage(&mut self, ctx: &egui::Context) {
+        let key = (self.driver_revision, self.region);
+        if self.coverage_report().is_some() || self.coverage_requested == Some(key) {
+            return;
+        }
+        let Some(space) = self
+            .driver
+            .as_ref()
+            .and_then(|d| d.evaluator().regions.get(self.region))
+            .map(|r| r.space.clone())
+        else {
+            return;
+        };
+        self.coverage_requested = Some(key);
+        self.jobs.spawn("coverage", ctx, move || {
+            JobDone::Coverage(
+                key.0,
+                key.1,
+                Box::new(super::coverage_panel::measure(&space)),
+            )
+        });
+    }
+
+    /// The right panel: the pose-space view, the coverage panel and the weight curves.
+    fn pose_space_panel_ui(&mut self, ui: &mut egui::Ui) {
+        let r = self.region;
+        let (Some(region), Some(space)) = (
+            self.doc.project.regions.get(r),
+            self.driver
+                .as_ref()
+                .and_then(|d| d.evaluator().regions.get(r)),
+        ) else {
+            ui.label("No pose space yet: add a region with poses.");
+            return;
+        };
+        let shape_names = &self
+            .driver
+            .as_ref()
+            .map(|d| d.evaluator().shapes.clone())
+            .unwrap_or_default();
+        let Some(values) = self.values.get(r).cloned() else {
+            return;
+        };
+        let mut edited = values.clone();
+        let evaluation = self.evaluations.get(r).and_then(|e| e.as_ref());
+        let input = PoseSpaceInput {
+            region,
+            space,
+            evaluation,
+            shape_names,
+        };
+        let action = pose_space_view_ui(ui, &mut self.pose_space, &input, &mut edited);
+        ui.separator();
+        let curves_input = PoseSpaceInput {
+            region,
+            space,
+            evaluation,
+            shape_names,
+        };
+        weight_curves_ui(ui, &mut self.pose_space, &curves_input, &values);
+        match action {
+            PoseSpaceAction::GoToPose(p) => super::regions::go_to_pose(self, r, p),
+            _ if edited != values => {
+                for (d, v) in edited.into_iter().enumerate() {
+                    if v.is_finite() {
+                        self.set_value(r, d, v);
+                    }
+                }
+            }
+            _ => {}
+        }
+        ui.separator();
+        super::coverage_panel::coverage_ui(self, ui);
     }
 
     /// The pose driver, once built for the current project.
@@ -376,7 +480,7 @@ impl EditorApp {
         self.region = 0;
         self.selected_pose = None;
         self.viewport.set_asset(&self.doc.asset);
-        self.viewport.reset_view(16.0 / 9.0);
+        self.viewport.reset_view();
         self.driver = None;
         self.driver_revision = u64::MAX;
         self.rebuild_requested = None;
@@ -572,6 +676,19 @@ impl EditorApp {
         }
     }
 
+    /// Poses the rig with the `--pose` settings once the file has opened (or failed to).
+    fn apply_pending_pose(&mut self) {
+        if self.pending_pose.is_empty() || self.is_busy() {
+            return;
+        }
+        for text in std::mem::take(&mut self.pending_pose) {
+            match crate::rig::parse_dof_setting(&self.doc.project, &text) {
+                Ok((region, dof, value)) => self.set_value(region, dof, value),
+                Err(why) => self.error(format!("--pose {why}")),
+            }
+        }
+    }
+
     fn handle_jobs(&mut self, ctx: &egui::Context) {
         for done in self.jobs.poll() {
             match done {
@@ -611,6 +728,10 @@ impl EditorApp {
                         self.rebuild_requested = None;
                     }
                     self.install_driver(revision, result);
+                }
+                JobDone::Coverage(revision, region, report) => {
+                    self.coverage = Some((revision, region, report));
+                    self.coverage_requested = None;
                 }
                 JobDone::Dialog(_, None) => {}
                 JobDone::Dialog(DialogPurpose::Open, Some(path)) => self.open(ctx, path),
@@ -712,6 +833,7 @@ impl EditorApp {
     pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         self.handle_jobs(&ctx);
+        self.apply_pending_pose();
         self.handle_files_dropped(&ctx);
         self.handle_close(&ctx);
         super::shortcuts::handle(self, &ctx);
@@ -721,9 +843,16 @@ impl EditorApp {
         egui::Panel::bottom("status").show(ui, |ui| super::status::status_bar_ui(self, ui));
         egui::Panel::left("regions")
             .resizable(true)
-            .default_size(300.0)
+            .default_size(280.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| super::regions::regions_ui(self, ui));
+            });
+        self.request_coverage(&ctx);
+        egui::Panel::right("pose space")
+            .resizable(true)
+            .default_size(400.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.pose_space_panel_ui(ui));
             });
         egui::Panel::bottom("weights")
             .resizable(true)

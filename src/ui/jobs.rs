@@ -29,6 +29,19 @@ pub enum JobDone {
     Rebuilt(u64, Result<PoseDriver, RegionError>),
     /// A file dialog closed (`None`: cancelled).
     Dialog(DialogPurpose, Option<PathBuf>),
+    /// The coverage of region `region` at document revision `revision` was measured.
+    Coverage(u64, usize, Box<CoverageReport>),
+}
+
+/// What the coverage panel shows of one region.
+#[derive(Clone, Debug)]
+pub struct CoverageReport {
+    /// The Monte Carlo coverage and the worst-covered point.
+    pub coverage: crate::interp::Coverage,
+    /// The pose to sculpt next.
+    pub suggestion: Option<crate::interp::Suggestion>,
+    /// Poorly shaped simplices, worst first.
+    pub slivers: Vec<crate::interp::Sliver>,
 }
 
 /// The background tasks in flight and the channel their results arrive on.
@@ -77,6 +90,7 @@ impl Jobs {
                 JobDone::Mesh(..) => "importing",
                 JobDone::Rebuilt(..) => "rebuilding",
                 JobDone::Dialog(..) => "dialog",
+                JobDone::Coverage(..) => "coverage",
             };
             if let Some(i) = self.running.iter().position(|l| *l == label) {
                 self.running.remove(i);

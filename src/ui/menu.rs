@@ -93,13 +93,12 @@ pub fn menu_bar_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
                 "Heat map of the correctives",
             );
             ui.checkbox(&mut app.viewport.view.skeleton, "Skeleton");
-            let aspect = ctx.content_rect().aspect_ratio();
             if ui.button("Frame the mesh").clicked() {
-                app.viewport.frame_all(aspect);
+                app.viewport.frame_all();
                 ui.close();
             }
             if ui.button("Reset view").clicked() {
-                app.viewport.reset_view(aspect);
+                app.viewport.reset_view();
                 ui.close();
             }
         });

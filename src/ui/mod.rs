@@ -7,6 +7,7 @@
 pub mod app;
 mod autosave;
 mod config;
+mod coverage_panel;
 mod cpu_view;
 mod document;
 mod history;

@@ -55,12 +55,11 @@ pub fn handle(app: &mut EditorApp, ctx: &egui::Context) {
     if ctx.egui_wants_keyboard_input() || app.modal.is_some() {
         return;
     }
-    let aspect = ctx.content_rect().aspect_ratio();
     if shortcut(Modifiers::NONE, Key::F) {
-        app.viewport.frame_all(aspect);
+        app.viewport.frame_all();
     }
     if shortcut(Modifiers::NONE, Key::Home) {
-        app.viewport.reset_view(aspect);
+        app.viewport.reset_view();
     }
     if shortcut(Modifiers::NONE, Key::W) {
         app.viewport.view.wireframe = !app.viewport.view.wireframe;

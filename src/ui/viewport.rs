@@ -43,6 +43,9 @@ pub struct Viewport {
     drawn: Option<(ScenePose, Camera, ViewOptions, [u32; 2])>,
     /// Time the last GPU update took (pose upload, compute, render, wait), in milliseconds.
     pub gpu_ms: f64,
+    /// Keep the mesh framed for the viewport's shape at each draw, until the user pans or zooms
+    /// (the panels settle over the first frames, and a resized window should stay framed).
+    auto_frame: bool,
 }
 
 impl Viewport {
@@ -60,6 +63,7 @@ impl Viewport {
             rest_bounds: None,
             drawn: None,
             gpu_ms: 0.0,
+            auto_frame: true,
         };
         viewport.set_asset(asset);
         viewport
@@ -74,7 +78,7 @@ impl Viewport {
     pub fn set_asset(&mut self, asset: &MeshAsset) {
         self.drawn = None;
         self.rest_bounds = deform(asset, &ScenePose::rest(asset)).bounds();
-        self.frame_all(16.0 / 9.0);
+        self.frame_all();
         if let Some(gpu) = self.gpu.take()
             && let Some((id, _)) = gpu.texture
         {
@@ -110,21 +114,19 @@ impl Viewport {
         };
     }
 
-    /// Frames the mesh at rest for a view of `aspect`.
-    pub fn frame_all(&mut self, aspect: f32) {
-        if let Some(bounds) = &self.rest_bounds {
-            self.camera.frame_bounds(bounds, aspect);
-        }
+    /// Frames the mesh at rest, for the viewport's shape, until the user pans or zooms.
+    pub fn frame_all(&mut self) {
+        self.auto_frame = true;
     }
 
     /// Back to the default angles, framed.
-    pub fn reset_view(&mut self, aspect: f32) {
+    pub fn reset_view(&mut self) {
         self.camera = Camera {
             yaw: 25f32.to_radians(),
             pitch: 12f32.to_radians(),
             ..Camera::default()
         };
-        self.frame_all(aspect);
+        self.frame_all();
     }
 
     /// Draws the viewport for `pose` into the rest of `ui`, handling orbit (left drag), pan (right or
@@ -133,7 +135,12 @@ impl Viewport {
         let size = ui.available_size().max(Vec2::splat(32.0));
         let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
         let aspect = rect.width() / rect.height();
-        self.handle_input(ui, &response, rect, aspect);
+        if self.auto_frame
+            && let Some(bounds) = &self.rest_bounds
+        {
+            self.camera.frame_bounds(bounds, aspect);
+        }
+        self.handle_input(ui, &response, rect);
         let pixels_per_point = ui.ctx().pixels_per_point();
         let pixel_size = [
             ((rect.width() * pixels_per_point).round() as u32).clamp(1, 8192),
@@ -165,7 +172,7 @@ impl Viewport {
         self.gpu_ms = started.elapsed().as_secs_f64() * 1e3;
     }
 
-    fn handle_input(&mut self, ui: &egui::Ui, response: &egui::Response, rect: Rect, aspect: f32) {
+    fn handle_input(&mut self, ui: &egui::Ui, response: &egui::Response, rect: Rect) {
         let shift = ui.input(|i| i.modifiers.shift);
         let delta = response.drag_delta();
         if response.dragged_by(egui::PointerButton::Primary) && !shift {
@@ -181,15 +188,17 @@ impl Viewport {
             let scale = 2.0 * self.camera.distance * (self.camera.fov_y * 0.5).tan()
                 / rect.height().max(1.0);
             self.camera.target += (-delta.x * right + delta.y * up) * scale;
+            self.auto_frame = false;
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
             if scroll != 0.0 {
                 self.camera.zoom((-scroll * 0.002).exp());
+                self.auto_frame = false;
             }
         }
         if response.double_clicked() {
-            self.frame_all(aspect);
+            self.frame_all();
         }
     }
 

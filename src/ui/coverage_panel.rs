@@ -1,0 +1,163 @@
+//! The coverage panel: how much of the DOF box the sculpted poses interpolate, where the pose is worst
+//! covered, the pose to sculpt next (one click adds it), slivers, and poses without their mirror image.
+
+use super::app::EditorApp;
+use super::jobs::CoverageReport;
+use crate::rig::symmetry::missing_mirrors;
+
+/// Monte Carlo samples per coverage estimate.
+pub const SAMPLES: usize = 20_000;
+
+/// Slider step (degrees) the suggested pose snaps to.
+pub const STEP: f64 = 5.0;
+
+/// Quality below which a simplex is listed as a sliver.
+pub const SLIVER_QUALITY: f64 = 0.05;
+
+fn values_text(names: &[String], values: &[f64]) -> String {
+    names
+        .iter()
+        .zip(values)
+        .map(|(n, v)| format!("{n} {v:.1}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Measures a region's coverage (run on a thread).
+pub fn measure(space: &crate::interp::PoseSpace) -> CoverageReport {
+    let steps = vec![STEP; space.dim()];
+    CoverageReport {
+        coverage: crate::interp::coverage(space, SAMPLES, 1),
+        suggestion: crate::interp::suggest_next_pose(space, &steps),
+        slivers: crate::interp::slivers(space, SLIVER_QUALITY),
+    }
+}
+
+/// The panel for the selected region.
+pub fn coverage_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let r = app.region;
+    let Some(region) = app.doc.project.regions.get(r).cloned() else {
+        return;
+    };
+    let names: Vec<String> = region.dofs.iter().map(|d| d.name.clone()).collect();
+    ui.strong("Coverage");
+    let Some(report) = app.coverage_report().cloned() else {
+        ui.horizontal(|ui| {
+            ui.spinner();
+            ui.label("measuring…");
+        });
+        return;
+    };
+    let c = &report.coverage;
+    ui.label(format!(
+        "{:.1} % of the DOF box is interpolated (95 % CI {:.1}–{:.1} %, {} samples); the rest extrapolates.",
+        100.0 * c.fraction,
+        100.0 * c.interval.0,
+        100.0 * c.interval.1,
+        c.samples
+    ));
+    ui.horizontal_wrapped(|ui| {
+        ui.label(format!(
+            "Worst covered: {} (distance {:.3})",
+            values_text(&names, &c.worst.pose),
+            c.worst.distance
+        ));
+        if ui.small_button("Go there").clicked() {
+            for (d, v) in c.worst.pose.iter().enumerate() {
+                app.set_value(r, d, *v);
+            }
+        }
+    });
+    let ctx = ui.ctx().clone();
+    match &report.suggestion {
+        Some(s) => {
+            ui.horizontal_wrapped(|ui| {
+                ui.label(format!(
+                    "Sculpt next: {} (adds {:.1} % coverage)",
+                    values_text(&names, &s.pose),
+                    100.0 * s.added_coverage
+                ));
+                if ui
+                    .button("Add this pose")
+                    .on_hover_text("A new pose here; then sculpt and assign its shape")
+                    .clicked()
+                {
+                    add_pose(app, &ctx, r, "suggested", s.pose.clone());
+                }
+            });
+        }
+        None => {
+            ui.label("The whole DOF box is inside the hull: nothing to suggest.");
+        }
+    }
+    if !report.slivers.is_empty() {
+        ui.label(format!("{} sliver simplices (quality below {SLIVER_QUALITY}); weights change fast across them:", report.slivers.len()));
+        for sliver in report.slivers.iter().take(5) {
+            let poses: Vec<String> = sliver
+                .vertices
+                .iter()
+                .map(|&v| {
+                    app.driver()
+                        .and_then(|d| d.evaluator().regions.get(r))
+                        .and_then(|space| space.sample_pose.get(v))
+                        .and_then(|&p| region.poses.get(p))
+                        .map_or_else(|| "centroid".to_owned(), |p| p.name.clone())
+                })
+                .collect();
+            ui.label(format!(
+                "  simplex {}: quality {:.4} ({})",
+                sliver.simplex,
+                sliver.quality,
+                poses.join(", ")
+            ));
+        }
+    }
+    let missing = missing_mirrors(&region);
+    if !missing.is_empty() {
+        ui.label("Poses without their mirror image on a symmetric DOF:");
+        for m in missing.iter().take(8) {
+            ui.horizontal_wrapped(|ui| {
+                ui.label(format!(
+                    "  {} across {}",
+                    region.poses[m.pose].name, region.dofs[m.dof].name
+                ));
+                if ui.small_button("Add mirror pose").clicked() {
+                    let name = format!("{}_mirror", region.poses[m.pose].name);
+                    add_pose(app, &ctx, r, &name, m.mirror.clone());
+                }
+            });
+        }
+    }
+}
+
+fn add_pose(app: &mut EditorApp, ctx: &egui::Context, r: usize, stem: &str, values: Vec<f64>) {
+    let Some(region) = app.doc.project.regions.get(r) else {
+        return;
+    };
+    if region.poses.iter().any(|p| p.values == values) {
+        app.error("a pose is already at these values");
+        return;
+    }
+    let name = (1..)
+        .map(|i| {
+            if i == 1 {
+                stem.to_owned()
+            } else {
+                format!("{stem}{i}")
+            }
+        })
+        .find(|n| !region.poses.iter().any(|p| &p.name == n))
+        .unwrap_or_else(|| stem.to_owned());
+    let pose = crate::rig::Pose {
+        name,
+        values: values.clone(),
+        shape: None,
+        enabled: true,
+    };
+    app.edit(ctx, "add pose", |project| {
+        project.regions[r].poses.push(pose)
+    });
+    for (d, v) in values.into_iter().enumerate() {
+        app.set_value(r, d, v);
+    }
+}
