@@ -238,3 +238,42 @@ fn the_selected_region_exports_for_a_runtime() {
             .any(|m| m.error && m.text.contains("no/such/dir"))
     );
 }
+
+/// Runs frames until the coverage of the selected region has been measured.
+fn coverage_fraction(harness: &mut Harness<'static, EditorApp>) -> f64 {
+    let started = Instant::now();
+    while harness.state().coverage_report().is_none() && started.elapsed() < Duration::from_secs(60)
+    {
+        harness.run_steps(2);
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    harness.run_steps(2);
+    harness
+        .state()
+        .coverage_report()
+        .expect("coverage measured within a minute")
+        .coverage
+        .fraction
+}
+
+#[test]
+fn taking_the_suggested_pose_raises_the_coverage() {
+    let mut harness = editor();
+    settle(&mut harness);
+    let before = coverage_fraction(&mut harness);
+    assert!(before > 0.0 && before < 1.0, "demo coverage {before}");
+    harness.get_by_label_contains("Sculpt next:");
+    harness.get_by_label("Add this pose").scroll_to_me();
+    // Scrolling is animated: let it come to rest before clicking where the button is.
+    harness.run_steps(20);
+    harness.get_by_label("Add this pose").click();
+    settle(&mut harness);
+    let poses = &harness.state().doc.project.regions[0].poses;
+    assert_eq!(poses.last().map(|p| p.name.as_str()), Some("suggested"));
+    let suggested = poses.last().unwrap().values.clone();
+    // The sliders went to the new pose, and it is a sample now: its weight is 1.
+    assert_eq!(harness.state().values[0], suggested);
+    assert!((weight_of_pose(harness.state(), "suggested") - 1.0).abs() < 1e-12);
+    let after = coverage_fraction(&mut harness);
+    assert!(after > before + 0.01, "coverage {before} -> {after}");
+}

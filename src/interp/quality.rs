@@ -61,8 +61,13 @@ pub fn simplex_quality(space: &PoseSpace, s: usize) -> f64 {
 }
 
 /// The simplices whose quality is below `threshold`, worst first.
+///
+/// The pieces of a co-spherical cell split at its centroid are left out: their shape comes from the
+/// symmetric split, not from where the rigger put the poses, so no pose edit would fix them.
 pub fn slivers(space: &PoseSpace, threshold: f64) -> Vec<Sliver> {
+    let samples = space.num_samples();
     let mut out: Vec<Sliver> = (0..space.num_simplices())
+        .filter(|&s| space.simplex(s).vertices.iter().all(|&v| v < samples))
         .map(|s| (s, simplex_quality(space, s)))
         .filter(|&(_, q)| q < threshold)
         .map(|(simplex, quality)| Sliver {
@@ -97,5 +102,24 @@ mod tests {
         assert!(q > 0.0 && q < 0.02, "{q}");
         assert_eq!(slivers(&flat, 0.1).len(), 1);
         assert!(slivers(&regular, 0.1).is_empty());
+    }
+
+    #[test]
+    fn the_pieces_of_a_split_cospherical_cell_are_not_listed() {
+        let square = [
+            vec![0.0, 0.0],
+            vec![1.0, 0.0],
+            vec![1.0, 1.0],
+            vec![0.0, 1.0],
+        ];
+        let space = PoseSpace::build(&square, &BuildOptions::default()).unwrap();
+        assert!(
+            space.num_simplices() >= 4,
+            "the square is split at its centroid"
+        );
+        // Every simplex is below a threshold above 1, yet none is reported: all hold the centroid.
+        assert!(slivers(&space, 1.5).is_empty());
+        let triangle = PoseSpace::build(&square[..3], &BuildOptions::default()).unwrap();
+        assert_eq!(slivers(&triangle, 1.5).len(), 1);
     }
 }

@@ -280,14 +280,6 @@ impl EditorApp {
             shape_names,
         };
         let action = pose_space_view_ui(ui, &mut self.pose_space, &input, &mut edited);
-        ui.separator();
-        let curves_input = PoseSpaceInput {
-            region,
-            space,
-            evaluation,
-            shape_names,
-        };
-        weight_curves_ui(ui, &mut self.pose_space, &curves_input, &values);
         match action {
             PoseSpaceAction::GoToPose(p) => super::regions::go_to_pose(self, r, p),
             _ if edited != values => {
@@ -301,6 +293,23 @@ impl EditorApp {
         }
         ui.separator();
         super::coverage_panel::coverage_ui(self, ui);
+        ui.separator();
+        let (Some(region), Some(space), Some(values)) = (
+            self.doc.project.regions.get(r),
+            self.driver
+                .as_ref()
+                .and_then(|d| d.evaluator().regions.get(r)),
+            self.values.get(r),
+        ) else {
+            return;
+        };
+        let curves_input = PoseSpaceInput {
+            region,
+            space,
+            evaluation: self.evaluations.get(r).and_then(|e| e.as_ref()),
+            shape_names,
+        };
+        weight_curves_ui(ui, &mut self.pose_space, &curves_input, values);
     }
 
     /// The pose driver, once built for the current project.
