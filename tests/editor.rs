@@ -26,7 +26,9 @@ fn settle(harness: &mut Harness<'static, EditorApp>) {
     let started = Instant::now();
     loop {
         harness.run_steps(2);
-        if !harness.state().is_busy() || started.elapsed() > Duration::from_secs(30) {
+        let state = harness.state();
+        let idle = !state.is_busy() && !state.pose_space.is_computing();
+        if idle || started.elapsed() > Duration::from_secs(30) {
             break;
         }
         std::thread::sleep(Duration::from_millis(20));
@@ -188,6 +190,15 @@ fn a_broken_project_shows_an_error_naming_the_file() {
 #[test]
 fn the_editor_renders_the_demo_with_wgpu() {
     let mut harness = editor();
+    settle(&mut harness);
+    // A bent elbow outside the sculpted poses, so that the correctives, the slice's extrapolated
+    // tint and the weight curves all show.
+    harness
+        .get_by_role_and_label(Role::Slider, "shoulder_abduct")
+        .set_value_accesskit(40.0);
+    harness
+        .get_by_role_and_label(Role::Slider, "elbow_flex")
+        .set_value_accesskit(115.0);
     settle(&mut harness);
     let image = harness.render().unwrap();
     assert_eq!(image.dimensions(), (1440, 880));

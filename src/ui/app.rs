@@ -163,7 +163,15 @@ impl EditorApp {
             screenshot: None,
             last_autosave: None,
             close_confirmed: false,
-            pose_space: PoseSpaceView::default(),
+            // The slice is the honest picture when a region has more than two DOFs; its default plane
+            // crosses the first and third DOFs, which in the usual region (a ball joint's two swing
+            // DOFs, then a hinge) spans both joints.
+            pose_space: {
+                let mut view = PoseSpaceView::default();
+                view.mode = super::pose_space::ViewMode::Slice;
+                view.axes = [0, 2, 1];
+                view
+            },
             coverage: None,
             coverage_requested: None,
             pending_pose,
