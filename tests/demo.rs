@@ -390,3 +390,104 @@ fn the_committed_demo_project_is_what_the_generator_writes() {
         .collect();
     assert_eq!(dofs, ["shoulder_abduct", "shoulder_flex", "elbow_flex"]);
 }
+
+/// The README's error table: how far each way of weighting the demo's correctives lands from the
+/// reference deformation, over random poses of the whole DOF box (most of them outside the hull).
+#[test]
+#[allow(clippy::print_stderr)]
+fn the_demo_error_table_ranks_simplicial_against_lbs_and_rbf() {
+    use posespace::interp::{BuildOptions, Extrapolation, PoseSpace, Rbf, RbfKernel};
+    let demo = demo();
+    let clamp = demo.pose_space().unwrap();
+    let samples: Vec<Vec<f64>> = demo
+        .region
+        .poses
+        .iter()
+        .filter(|p| p.enabled)
+        .map(|p| p.values.clone())
+        .collect();
+    let fade = PoseSpace::build(
+        &samples,
+        &BuildOptions {
+            extrapolation: Extrapolation::Fade { radius: 0.25 },
+            ranges: Some(demo.region.dofs.iter().map(|d| (d.min, d.max)).collect()),
+            rest: demo.region.poses.iter().position(|p| p.shape.is_none()),
+        },
+    )
+    .unwrap();
+    // Shape weights are linear in sample weights: the shapes of sample i are its one-hot weights.
+    let shapes_of: Vec<Vec<f64>> = samples
+        .iter()
+        .map(|s| demo.shape_weights(&clamp.weights(s)))
+        .collect();
+    let dense_to_shapes = |dense: &[f64]| {
+        let mut out = vec![0.0; shapes_of[0].len()];
+        for (w, shapes) in dense.iter().zip(&shapes_of) {
+            out.iter_mut().zip(shapes).for_each(|(o, s)| *o += w * s);
+        }
+        out
+    };
+    let gaussian = Rbf::build(&clamp, RbfKernel::Gaussian { epsilon: 1.0 }).unwrap();
+    let thin_plate = Rbf::build(&clamp, RbfKernel::ThinPlate).unwrap();
+    let poses = random_poses(&demo.region, 200, FIGURE_SEED);
+    let none = one_hot(demo, None);
+    type Method<'a> = (&'a str, Box<dyn Fn(&[f64]) -> Vec<f64> + 'a>);
+    let methods: Vec<Method> = vec![
+        (
+            "no correctives (plain LBS)",
+            Box::new(|_: &[f64]| none.clone()),
+        ),
+        (
+            "posespace, clamp",
+            Box::new(|p: &[f64]| demo.shape_weights(&clamp.weights(p))),
+        ),
+        (
+            "posespace, fade:0.25",
+            Box::new(|p: &[f64]| demo.shape_weights(&fade.weights(p))),
+        ),
+        (
+            "Gaussian RBF (ε = 1)",
+            Box::new(|p: &[f64]| dense_to_shapes(&gaussian.weights(p))),
+        ),
+        (
+            "thin-plate RBF",
+            Box::new(|p: &[f64]| dense_to_shapes(&thin_plate.weights(p))),
+        ),
+    ];
+    eprintln!("200 random poses (seed {FIGURE_SEED}) of the demo's DOF box");
+    eprintln!("| weights | RMS (mm) | mean max (mm) | worst (mm) | weight range |");
+    eprintln!("|---|---|---|---|---|");
+    let mut rms = Vec::new();
+    for (label, method) in &methods {
+        let (mut stats, mut lo, mut hi) = (Vec::new(), f64::INFINITY, f64::NEG_INFINITY);
+        for pose in &poses {
+            let weights = method(pose);
+            weights.iter().for_each(|&w| {
+                lo = lo.min(w);
+                hi = hi.max(w);
+            });
+            stats.push(demo.corrective_error(pose, &weights));
+        }
+        let (r, mean_max, worst) = summary(&stats);
+        let range = if hi > lo {
+            format!("[{lo:.2}, {hi:.2}]")
+        } else {
+            "none on".to_owned()
+        };
+        eprintln!(
+            "| {label} | {:.2} | {:.2} | {:.2} | {range} |",
+            1000.0 * r,
+            1000.0 * mean_max,
+            1000.0 * worst
+        );
+        if label.starts_with("posespace") {
+            assert!(
+                lo >= 0.0 && hi <= 1.0 + 1e-12,
+                "{label}: weights in [{lo}, {hi}]"
+            );
+        }
+        rms.push(r);
+    }
+    assert!(rms[1] < 0.7 * rms[0], "clamp {} vs LBS {}", rms[1], rms[0]);
+    assert!(rms[2] < rms[0], "fade {} vs LBS {}", rms[2], rms[0]);
+}
