@@ -183,3 +183,19 @@ fn unknown_joints_and_shapes_and_a_missing_mesh_are_reported_against_the_mesh() 
     assert!(matches!(err, ProjectError::Mesh { .. }), "{err}");
     assert!(err.to_string().contains("demo_arm.glb"), "{err}");
 }
+
+#[test]
+fn problems_of_the_project_and_against_its_mesh_come_in_one_report() {
+    let (_dir, path) = demo_dir();
+    let text = std::fs::read_to_string(&path).unwrap();
+    // A pose with too few values (the project on its own) and an unknown joint (against the mesh).
+    let broken = text
+        .replacen("\"values\": [0.0, 0.0, 90.0]", "\"values\": [0.0, 90.0]", 1)
+        .replacen("\"joint\": \"elbow\"", "\"joint\": \"elbw\"", 1);
+    assert_ne!(broken, text);
+    std::fs::write(&path, broken).unwrap();
+    let text = load_project(&path).unwrap_err().to_string();
+    assert!(text.contains("2 problems"), "{text}");
+    assert!(text.contains("values: 2 values for 3 DOFs"), "{text}");
+    assert!(text.contains("the mesh has no joint \"elbw\""), "{text}");
+}

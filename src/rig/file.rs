@@ -91,6 +91,24 @@ impl fmt::Display for ProblemList<'_> {
 /// Parses project text read from `path` (used for messages) and checks it on its own (without the
 /// mesh).
 pub fn parse_project(path: &Path, text: &str) -> Result<Project, ProjectError> {
+    let project = parse_document(path, text)?;
+    invalid_unless_empty(path, validate(&project, None))?;
+    Ok(project)
+}
+
+fn invalid_unless_empty(path: &Path, problems: Vec<Problem>) -> Result<(), ProjectError> {
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(ProjectError::Invalid {
+            path: path.to_owned(),
+            problems,
+        })
+    }
+}
+
+/// Parses project text into the model, reporting syntax, version and field errors (not validation).
+fn parse_document(path: &Path, text: &str) -> Result<Project, ProjectError> {
     let value: serde_json::Value =
         serde_json::from_str(text).map_err(|e| ProjectError::Syntax {
             path: path.to_owned(),
@@ -121,19 +139,10 @@ pub fn parse_project(path: &Path, text: &str) -> Result<Project, ProjectError> {
             message: e.into_inner().to_string(),
         }
     })?;
-    let project = Project {
+    Ok(Project {
         mesh: document.mesh,
         regions: document.regions,
-    };
-    let problems = validate(&project, None);
-    if problems.is_empty() {
-        Ok(project)
-    } else {
-        Err(ProjectError::Invalid {
-            path: path.to_owned(),
-            problems,
-        })
-    }
+    })
 }
 
 /// Reads the project file at `path` and checks it on its own (not against the mesh).
@@ -162,14 +171,26 @@ pub struct LoadedProject {
     pub asset: MeshAsset,
 }
 
-/// Reads a project and its mesh, and checks that every joint and shape it names exists.
+/// Reads a project and its mesh, and checks that every joint and shape it names exists. The problems
+/// of the project on its own and against its mesh are reported together, so that one round of fixes
+/// suffices.
 pub fn load_project(path: &Path) -> Result<LoadedProject, ProjectError> {
-    let project = read_project(path)?;
-    let asset =
-        crate::mesh::import_gltf(&mesh_path(path, &project)).map_err(|e| ProjectError::Mesh {
-            path: path.to_owned(),
-            source: Box::new(e),
-        })?;
+    let text = std::fs::read_to_string(path).map_err(|source| ProjectError::Read {
+        path: path.to_owned(),
+        source,
+    })?;
+    let project = parse_document(path, &text)?;
+    let asset = match crate::mesh::import_gltf(&mesh_path(path, &project)) {
+        Ok(asset) => asset,
+        Err(e) => {
+            // Problems of the project itself still come first; the mesh error then stands alone.
+            invalid_unless_empty(path, validate(&project, None))?;
+            return Err(ProjectError::Mesh {
+                path: path.to_owned(),
+                source: Box::new(e),
+            });
+        }
+    };
     check_against_mesh(path, &project, &asset)?;
     Ok(LoadedProject {
         path: path.to_owned(),
@@ -184,15 +205,7 @@ pub fn check_against_mesh(
     project: &Project,
     asset: &MeshAsset,
 ) -> Result<(), ProjectError> {
-    let problems = validate(project, Some(asset));
-    if problems.is_empty() {
-        Ok(())
-    } else {
-        Err(ProjectError::Invalid {
-            path: path.to_owned(),
-            problems,
-        })
-    }
+    invalid_unless_empty(path, validate(project, Some(asset)))
 }
 
 /// Saves `project` to `path` without ever leaving a broken file: the text goes to a temporary file in
