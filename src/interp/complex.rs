@@ -4,7 +4,6 @@
 use super::cells::{Subdivision, determinant};
 use super::delaunay::{NONE, Triangulation};
 use super::grid::StartGrid;
-use super::locate::Walk;
 use rustc_hash::FxHashMap;
 
 /// The triangulated pose space in its working coordinates (normalised, reduced to the affine rank).
@@ -215,23 +214,16 @@ impl Complex {
                 upper[c] = upper[c].max(self.coords[v * k + c]);
             }
         }
-        let mut last = 0u32;
-        StartGrid::build(&lower, &upper, 4 * self.len() + 16, |center| {
-            let walk = match k {
-                1 => self.walk_k::<1>(center, last),
-                2 => self.walk_k::<2>(center, last),
-                3 => self.walk_k::<3>(center, last),
-                4 => self.walk_k::<4>(center, last),
-                5 => self.walk_k::<5>(center, last),
-                6 => self.walk_k::<6>(center, last),
-                7 => self.walk_k::<7>(center, last),
-                _ => self.walk_k::<8>(center, last),
-            };
-            last = match walk {
-                Walk::Inside(s, _) => s,
-                Walk::Exit(f) => self.hull.facets.get(f as usize).map_or(0, |h| h.0),
-            };
-            last
+        StartGrid::build(&lower, &upper, 4 * self.len() + 16, self.len(), |s, out| {
+            out.fill(0.0);
+            let verts = self.simplex(s);
+            for &v in verts {
+                for (o, x) in out.iter_mut().zip(self.vertex(v)) {
+                    *o += x;
+                }
+            }
+            let n = verts.len() as f64;
+            out.iter_mut().for_each(|o| *o /= n);
         })
     }
 

@@ -1,5 +1,8 @@
-//! A uniform grid over the samples' bounding box that remembers a simplex near each cell's center:
-//! unrelated queries (batches, the first pose of a drag) start their walk there, a few steps away.
+//! A uniform grid over the samples' bounding box that remembers a simplex near each cell: unrelated
+//! queries (batches, the first pose of a drag) start their walk there, a few steps away.
+
+/// A cell that no simplex has reached yet.
+const EMPTY: u32 = u32::MAX;
 
 /// Start simplices on a `side^dim` grid.
 #[derive(Clone, Debug, Default)]
@@ -11,14 +14,16 @@ pub(crate) struct StartGrid {
 }
 
 impl StartGrid {
-    /// Builds the grid over the box `lower..upper` with about `target` cells (at most 65,536), asking
-    /// `locate` for a simplex near each cell center; consecutive centers are mostly neighbours, so
-    /// `locate` can walk from its last answer.
+    /// Builds the grid over the box `lower..upper` with about `target` cells (at most 65,536) from
+    /// `simplices` simplices, `centroid(s, out)` writing the centroid of simplex `s`: each cell takes a
+    /// simplex whose centroid lies in it, and a cell that holds none the simplex of the nearest cell
+    /// that does. Linear in simplices and cells: no walks, so it costs the build little.
     pub fn build(
         lower: &[f64],
         upper: &[f64],
         target: usize,
-        mut locate: impl FnMut(&[f64]) -> u32,
+        simplices: usize,
+        mut centroid: impl FnMut(usize, &mut [f64]),
     ) -> Self {
         let dim = lower.len();
         let target = target.clamp(1, 65_536) as f64;
@@ -29,33 +34,53 @@ impl StartGrid {
             .map(|(l, u)| (u - l).max(1e-12))
             .collect();
         let cells_per_unit: Vec<f64> = extent.iter().map(|e| side as f64 / e).collect();
-        let count = side.pow(dim as u32);
-        let mut cells = Vec::with_capacity(count);
-        let mut center = vec![0.0; dim];
-        for index in 0..count {
-            // Row-major order: consecutive centers are adjacent but at the end of a row.
-            let mut rest = index;
-            for c in 0..dim {
-                let i = rest % side;
-                rest /= side;
-                center[c] = lower[c] + (i as f64 + 0.5) / cells_per_unit[c];
-            }
-            cells.push(locate(&center));
-        }
-        Self {
+        let mut grid = Self {
             lower: lower.to_vec(),
             cells_per_unit,
             side,
-            cells,
+            cells: Vec::new(),
+        };
+        if simplices == 0 {
+            return grid;
         }
+        let count = side.pow(dim as u32);
+        let mut cells = vec![EMPTY; count];
+        let mut center = vec![0.0; dim];
+        for s in 0..simplices {
+            centroid(s, &mut center);
+            let cell = &mut cells[grid.cell_of(&center)];
+            if *cell == EMPTY {
+                *cell = s as u32;
+            }
+        }
+        // An empty cell takes the simplex of the nearest filled cell (a breadth-first fill from all the
+        // filled cells at once, through the cells' axis neighbours).
+        let mut queue: std::collections::VecDeque<usize> =
+            (0..count).filter(|&i| cells[i] != EMPTY).collect();
+        while let Some(i) = queue.pop_front() {
+            let mut stride = 1usize;
+            for _ in 0..dim {
+                let along = (i / stride) % side;
+                let neighbours = [
+                    (along > 0).then(|| i - stride),
+                    (along + 1 < side).then(|| i + stride),
+                ];
+                for n in neighbours.into_iter().flatten() {
+                    if cells[n] == EMPTY {
+                        cells[n] = cells[i];
+                        queue.push_back(n);
+                    }
+                }
+                stride *= side;
+            }
+        }
+        grid.cells = cells;
+        grid
     }
 
-    /// A simplex near `z`.
+    /// The flat index of the cell holding `z` (clamped into the grid).
     #[inline]
-    pub fn start(&self, z: &[f64]) -> u32 {
-        if self.cells.is_empty() {
-            return 0;
-        }
+    fn cell_of(&self, z: &[f64]) -> usize {
         let mut flat = 0usize;
         let mut stride = 1usize;
         for c in 0..self.lower.len() {
@@ -68,6 +93,15 @@ impl StartGrid {
             flat += i * stride;
             stride *= self.side;
         }
-        self.cells[flat]
+        flat
+    }
+
+    /// A simplex near `z`.
+    #[inline]
+    pub fn start(&self, z: &[f64]) -> u32 {
+        match self.cells.get(self.cell_of(z)) {
+            Some(&s) if s != EMPTY => s,
+            _ => 0,
+        }
     }
 }
