@@ -1,28 +1,7 @@
 //! Benchmark inputs shared bit for bit with `benches/scipy_reference.py` (see `benches/splitmix.py`).
 
-/// SplitMix64 (Steele, Lea, Flood 2014), as specified in `benches/splitmix.py`.
-pub struct SplitMix64(u64);
-
-impl SplitMix64 {
-    /// A generator starting at `seed`.
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    /// The next 64-bit output.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// A uniform `f64` in `[0, 1)`.
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-}
+/// SplitMix64 as `benches/splitmix.py` specifies it: the library's own generator.
+pub use posespace::interp::SplitMix64;
 
 /// The build set `(d, n)`: `n` points of `d` uniform coordinates, one `Vec` per point.
 pub fn build_set(d: usize, n: usize) -> Vec<Vec<f64>> {

@@ -36,6 +36,13 @@ fn settle(harness: &mut Harness<'static, EditorApp>) {
     harness.run_steps(2);
 }
 
+/// Moves the slider of DOF `name` to `value`, as a screen reader would.
+fn set_slider(harness: &mut Harness<'static, EditorApp>, name: &str, value: f64) {
+    harness
+        .get_by_role_and_label(Role::Slider, name)
+        .set_value_accesskit(value);
+}
+
 fn weight_of_pose(app: &EditorApp, pose: &str) -> f64 {
     let region = &app.doc.project.regions[0];
     let p = region.poses.iter().position(|x| x.name == pose).unwrap();
@@ -49,15 +56,11 @@ fn moving_a_slider_changes_the_weights() {
     let mut harness = editor();
     settle(&mut harness);
     assert!((weight_of_pose(harness.state(), "rest") - 1.0).abs() < 1e-12);
-    harness
-        .get_by_role_and_label(Role::Slider, "elbow_flex")
-        .set_value_accesskit(90.0);
+    set_slider(&mut harness, "elbow_flex", 90.0);
     harness.run_steps(3);
     assert_eq!(harness.state().values[0][2], 90.0);
     assert!((weight_of_pose(harness.state(), "elbow_90") - 1.0).abs() < 1e-12);
-    harness
-        .get_by_role_and_label(Role::Slider, "elbow_flex")
-        .set_value_accesskit(45.0);
+    set_slider(&mut harness, "elbow_flex", 45.0);
     harness.run_steps(3);
     assert!((weight_of_pose(harness.state(), "elbow_90") - 0.5).abs() < 1e-12);
     assert!((weight_of_pose(harness.state(), "rest") - 0.5).abs() < 1e-12);
@@ -93,12 +96,8 @@ fn the_pose_option_opens_the_editor_posed_and_names_a_bad_setting() {
 fn adding_a_pose_shows_it_and_undo_takes_it_back() {
     let mut harness = editor();
     settle(&mut harness);
-    harness
-        .get_by_role_and_label(Role::Slider, "shoulder_abduct")
-        .set_value_accesskit(30.0);
-    harness
-        .get_by_role_and_label(Role::Slider, "elbow_flex")
-        .set_value_accesskit(60.0);
+    set_slider(&mut harness, "shoulder_abduct", 30.0);
+    set_slider(&mut harness, "elbow_flex", 60.0);
     harness.run_steps(3);
     harness.get_by_label("+ Pose").click();
     harness.run_steps(3);
@@ -127,9 +126,7 @@ fn a_project_saves_and_loads_back_in_a_temporary_folder() {
     settle(&mut harness);
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("arm.json");
-    harness
-        .get_by_role_and_label(Role::Slider, "elbow_flex")
-        .set_value_accesskit(120.0);
+    set_slider(&mut harness, "elbow_flex", 120.0);
     harness.run_steps(2);
     harness.get_by_label("+ Pose").click();
     harness.run_steps(2);
@@ -141,9 +138,7 @@ fn a_project_saves_and_loads_back_in_a_temporary_folder() {
     assert!(!harness.state().doc.is_dirty());
     let saved = harness.state().doc.project.clone();
     // Change something, then open the saved file (the change must be discarded by the prompt first).
-    harness
-        .get_by_role_and_label(Role::Slider, "elbow_flex")
-        .set_value_accesskit(100.0);
+    set_slider(&mut harness, "elbow_flex", 100.0);
     harness.run_steps(2);
     harness.get_by_label("+ Pose").click();
     harness.run_steps(2);
@@ -193,12 +188,8 @@ fn the_editor_renders_the_demo_with_wgpu() {
     settle(&mut harness);
     // A bent elbow outside the sculpted poses, so that the correctives, the slice's extrapolated
     // tint and the weight curves all show.
-    harness
-        .get_by_role_and_label(Role::Slider, "shoulder_abduct")
-        .set_value_accesskit(40.0);
-    harness
-        .get_by_role_and_label(Role::Slider, "elbow_flex")
-        .set_value_accesskit(115.0);
+    set_slider(&mut harness, "shoulder_abduct", 40.0);
+    set_slider(&mut harness, "elbow_flex", 115.0);
     settle(&mut harness);
     let image = harness.render().unwrap();
     assert_eq!(image.dimensions(), (1440, 880));

@@ -26,7 +26,7 @@ fn check(asset: &MeshAsset, name: &str, poses: impl Fn(&mut Rng) -> ScenePose) {
     .unwrap();
     let mut worst = (0f32, 0f32, 0f32);
     for seed in 0..CASES {
-        let mut rng = Rng(seed * 7919 + 1);
+        let mut rng = Rng::new(seed * 7919 + 1);
         let pose = poses(&mut rng);
         renderer.set_pose(&pose).unwrap();
         let gpu = renderer.read_deformed().unwrap();

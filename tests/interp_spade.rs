@@ -4,22 +4,9 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use posespace::interp::{BuildOptions, PoseSpace};
+use posespace::interp::{BuildOptions, PoseSpace, SplitMix64};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 use std::collections::BTreeSet;
-
-/// A small deterministic generator (SplitMix64) so that failures reproduce.
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 fn unit_square() -> BuildOptions {
     BuildOptions {
@@ -49,7 +36,7 @@ fn triangles_of_spade(
 
 #[test]
 fn random_2d_sets_triangulate_as_spade_does() {
-    let mut rng = SplitMix(20_261_213);
+    let mut rng = SplitMix64::new(20_261_213);
     for (round, n) in [4, 10, 50, 200, 1000].iter().cycle().take(40).enumerate() {
         let points: Vec<Vec<f64>> = (0..*n)
             .map(|_| vec![rng.uniform(), rng.uniform()])

@@ -9,6 +9,7 @@
 //! its range), the units [`super::Extrapolation::Fade`] uses.
 
 use super::pose_space::{Location, POSE_TOLERANCE, PoseSpace};
+use super::random::SplitMix64;
 use super::{Locator, MAX_DOFS};
 
 /// The covered fraction of the DOF box, with its uncertainty, and the worst-covered point.
@@ -69,7 +70,7 @@ pub struct Suggestion {
 /// stable).
 pub fn coverage(space: &PoseSpace, samples: usize, seed: u64) -> Coverage {
     let d = space.dim();
-    let mut rng = SplitMix64(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut locator = Locator::for_batch();
     let mut u = vec![0.0; d];
     let mut inside = 0;
@@ -410,25 +411,6 @@ fn determinant(m: &mut [[f64; MAX_DOFS]; MAX_DOFS], n: usize) -> f64 {
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-/// SplitMix64 (Steele, Lea and Flood 2014): tiny, fast and good enough for Monte Carlo estimates, and the
-/// generator the benchmarks and tests already use, so results are reproducible anywhere.
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[0, 1)`, with 53 random bits.
-    fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
 }
 
 #[cfg(test)]

@@ -171,7 +171,7 @@ fn added_volume_of_a_corner_is_the_triangle_it_adds() {
 #[test]
 fn no_point_of_the_box_adds_more_than_the_best_corner() {
     // The shadow-system argument, checked: random candidates never beat the best corner.
-    let mut rng = SplitMix64(5);
+    let mut rng = SplitMix64::new(5);
     let samples: Vec<Vec<f64>> = (0..12)
         .map(|_| (0..3).map(|_| 0.2 + 0.6 * rng.uniform()).collect())
         .collect();

@@ -119,7 +119,7 @@ fn numbers_in_the_json_set_to_extremes() {
         "1e30",
     ];
     for_each_model(|relative, bytes, folder| {
-        let mut rng = Rng(0x6e75_6d62 ^ bytes.len() as u64);
+        let mut rng = Rng::new(0x6e75_6d62 ^ bytes.len() as u64);
         let mut outcome = Outcome { ok: 0, err: 0 };
         let json = &bytes[json_range(bytes)];
         let numbers = number_runs(json);
@@ -143,7 +143,7 @@ fn numbers_in_the_json_set_to_extremes() {
 #[test]
 fn truncated_models_are_refused() {
     for_each_model(|relative, bytes, folder| {
-        let mut rng = Rng(0x7472_756e_6361_7465 ^ bytes.len() as u64);
+        let mut rng = Rng::new(0x7472_756e_6361_7465 ^ bytes.len() as u64);
         let mut outcome = Outcome { ok: 0, err: 0 };
         let mut cuts: Vec<usize> = (0..100 * fuzz_scale())
             .map(|_| rng.below(bytes.len()))
@@ -169,7 +169,7 @@ fn truncated_models_are_refused() {
 #[test]
 fn flipped_bytes_never_panic() {
     for_each_model(|relative, bytes, folder| {
-        let mut rng = Rng(0x666c_6970 ^ bytes.len() as u64);
+        let mut rng = Rng::new(0x666c_6970 ^ bytes.len() as u64);
         let mut outcome = Outcome { ok: 0, err: 0 };
         // The JSON is where structure lives: aim half of the flips at it.
         let json = json_range(bytes);
