@@ -81,28 +81,19 @@ impl PlaneInteraction<'_> {
                 .marks
                 .marker
                 .is_some_and(|m| m.distance(origin) <= HIT_RADIUS);
-            *drag = if on_marker {
-                Some(PoseDrag {
-                    origin,
-                    start: self
-                        .axes
-                        .iter()
-                        .map(|&a| values.get(a).copied().unwrap_or(0.0))
-                        .collect(),
-                })
-            } else if self.marks.sample_at(origin).is_some() {
-                None
-            } else {
+            // A press on a sample is a click on it; off the marker the pose first jumps to the press.
+            let on_sample = !on_marker && self.marks.sample_at(origin).is_some();
+            if !on_marker && !on_sample {
                 self.set(values, origin);
-                Some(PoseDrag {
-                    origin,
-                    start: self
-                        .axes
-                        .iter()
-                        .map(|&a| values.get(a).copied().unwrap_or(0.0))
-                        .collect(),
-                })
-            };
+            }
+            *drag = (!on_sample).then(|| PoseDrag {
+                origin,
+                start: self
+                    .axes
+                    .iter()
+                    .map(|&a| values.get(a).copied().unwrap_or(0.0))
+                    .collect(),
+            });
         }
         if r.dragged_by(PointerButton::Primary)
             && let (Some(d), Some(p)) = (drag.as_ref(), r.interact_pointer_pos())
