@@ -223,6 +223,15 @@ impl MeshAsset {
         shapes::shapes(&self.meshes)
     }
 
+    /// Vertices of all primitives of all meshes (a mesh shown twice counts once).
+    pub fn vertex_count(&self) -> usize {
+        self.meshes
+            .iter()
+            .flat_map(|m| &m.primitives)
+            .map(|p| p.positions.len())
+            .sum()
+    }
+
     /// The shape called `name` (as [`MeshAsset::shapes`] names it).
     pub fn find_shape(&self, name: &str) -> Option<ShapeInfo> {
         self.shapes().into_iter().find(|shape| shape.name == name)

@@ -18,16 +18,9 @@ pub fn status_bar_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
             Backend::Cpu(why) => ui.colored_label(ui.visuals().warn_fg_color, why.as_str()),
         };
         ui.separator();
-        let vertices: usize = app
-            .doc
-            .asset
-            .meshes
-            .iter()
-            .flat_map(|m| &m.primitives)
-            .map(|p| p.positions.len())
-            .sum();
         ui.label(format!(
-            "{vertices} vertices, {} shapes",
+            "{} vertices, {} shapes",
+            app.doc.asset.vertex_count(),
             app.doc.asset.shapes().len()
         ));
         if app.is_busy() {
