@@ -76,8 +76,7 @@ impl ComputeDeformer {
                 limits.max_compute_invocations_per_workgroup
             )));
         }
-        let vertex_count = u32::try_from(data.rest.len())
-            .map_err(|_| GpuError::Unsupported("too many vertices".into()))?;
+        let vertex_count = data.vertex_count()?;
         let vertex_bytes = |size: usize| data.rest.len() as u64 * size as u64;
         let rest = buffer_with(
             device,
@@ -201,9 +200,7 @@ impl ComputeDeformer {
             ],
         });
         // The per-vertex arrays live on the GPU now.
-        data.rest = Vec::new();
-        data.deltas = Vec::new();
-        data.normal_deltas = Vec::new();
+        data.release_vertex_data();
         Ok(Self {
             queue: queue.clone(),
             rig: MeshAsset {

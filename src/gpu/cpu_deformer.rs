@@ -25,8 +25,7 @@ impl CpuDeformer {
         asset: &MeshAsset,
         mut data: SceneData,
     ) -> Result<Self, GpuError> {
-        let vertex_count = u32::try_from(data.rest.len())
-            .map_err(|_| GpuError::Unsupported("too many vertices".into()))?;
+        let vertex_count = data.vertex_count()?;
         let deformed = zeroed_buffer(
             device,
             "deformed vertices",
@@ -35,9 +34,7 @@ impl CpuDeformer {
                 | wgpu::BufferUsages::COPY_DST
                 | wgpu::BufferUsages::COPY_SRC,
         )?;
-        data.rest = Vec::new();
-        data.deltas = Vec::new();
-        data.normal_deltas = Vec::new();
+        data.release_vertex_data();
         Ok(Self {
             queue: queue.clone(),
             asset: asset.clone(),

@@ -282,6 +282,20 @@ impl SceneData {
             .collect();
     }
 
+    /// The number of deformed vertices, as the shaders count them.
+    pub fn vertex_count(&self) -> Result<u32, GpuError> {
+        u32::try_from(self.rest.len())
+            .map_err(|_| GpuError::Unsupported("too many vertices".into()))
+    }
+
+    /// Frees the per-vertex arrays once a deformer holds what it needs of them (on the GPU, or in
+    /// the asset it keeps); the palette layout and dispatch tables stay.
+    pub fn release_vertex_data(&mut self) {
+        self.rest = Vec::new();
+        self.deltas = Vec::new();
+        self.normal_deltas = Vec::new();
+    }
+
     /// The joint palette for node world matrices `world`: slot 0 the identity, then each
     /// instance's skin joint matrices and node matrix.
     pub fn palette(&self, asset: &MeshAsset, world: &[Mat4]) -> Vec<Mat4> {
