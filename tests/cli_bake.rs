@@ -9,36 +9,13 @@ use posespace::mesh::{
 use posespace::rig::builtin::{DEMO_MESH_GLB, DEMO_PROJECT_JSON, demo_project};
 use posespace::rig::{Project, RigEvaluator, parse_project, pose_locals, retarget, sample_clip};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod cli_support;
+use cli_support::{assert_input_error, assert_success};
 
 fn bake(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_posespace"))
-        .arg("bake")
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn assert_success(out: &Output) {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
-fn assert_input_error(out: &Output, expected: &[&str]) {
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.stdout.is_empty(), "nothing on stdout on error");
-    let err = String::from_utf8_lossy(&out.stderr);
-    for e in expected {
-        assert!(err.contains(e), "stderr {err:?} lacks {e:?}");
-    }
+    cli_support::posespace("bake", args)
 }
 
 /// The demo project and mesh in `dir`, the project changed by `edit`; returns the project's path.

@@ -3,40 +3,17 @@
 
 use posespace::rig::{builtin::demo_project, export_region, read_project};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod cli_support;
+use cli_support::{assert_input_error, assert_success};
 
 fn demo_project_file() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/demo_arm.project.json")
 }
 
 fn export(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_posespace"))
-        .arg("export")
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn assert_success(out: &Output) {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
-fn assert_input_error(out: &Output, expected: &[&str]) {
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.stdout.is_empty(), "nothing on stdout on error");
-    let err = String::from_utf8_lossy(&out.stderr);
-    for e in expected {
-        assert!(err.contains(e), "stderr {err:?} lacks {e:?}");
-    }
+    cli_support::posespace("export", args)
 }
 
 /// Files in `dir` other than `keep`: no temporary file is left behind.

@@ -4,7 +4,9 @@
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod cli_support;
 
 /// The folder with the real test models: `$POSESPACE_SHARED/gltf`, else `<crate>/../shared/gltf`.
 fn models_dir() -> PathBuf {
@@ -32,11 +34,7 @@ fn model(relative: &str) -> Option<PathBuf> {
 }
 
 fn inspect(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_posespace"))
-        .arg("inspect")
-        .args(args)
-        .output()
-        .unwrap()
+    cli_support::posespace("inspect", args)
 }
 
 fn succeed(args: &[&str]) -> String {
@@ -424,15 +422,7 @@ fn a_project_on_disk_shows_disabled_poses_fade_and_a_flat_region() {
 }
 
 fn assert_input_error(out: &Output, expected: &str) {
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.stdout.is_empty(), "nothing on stdout on error");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains(expected), "stderr {err:?} lacks {expected:?}");
+    cli_support::assert_input_error(out, &[expected]);
 }
 
 #[test]

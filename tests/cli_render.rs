@@ -1,14 +1,10 @@
 //! `posespace render` end to end on the software GPU: a PNG a person can judge, and clear errors.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::print_stderr)]
 
-use std::process::Command;
+mod cli_support;
 
 fn render(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_posespace"))
-        .arg("render")
-        .args(args)
-        .output()
-        .unwrap()
+    cli_support::posespace("render", args)
 }
 
 fn has_adapter() -> bool {

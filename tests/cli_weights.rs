@@ -2,7 +2,9 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod cli_support;
 
 fn write(dir: &Path, name: &str, text: &str) -> String {
     let path = dir.join(name);
@@ -11,11 +13,7 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
 }
 
 fn weights(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_posespace"))
-        .arg("weights")
-        .args(args)
-        .output()
-        .unwrap()
+    cli_support::posespace("weights", args)
 }
 
 fn rows(out: &Output) -> Vec<Vec<String>> {
@@ -83,15 +81,7 @@ fn unnamed_samples_fade_and_ranges() {
 }
 
 fn assert_input_error(out: &Output, expected: &str) {
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.stdout.is_empty(), "nothing on stdout on error");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains(expected), "stderr {err:?} lacks {expected:?}");
+    cli_support::assert_input_error(out, &[expected]);
 }
 
 #[test]
