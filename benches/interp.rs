@@ -62,15 +62,23 @@ fn queries(c: &mut Criterion) {
         (6, 50),
         (6, 200),
     ];
+    // Each set is triangulated once, for both groups.
+    let spaces: Vec<(usize, usize, Vec<Vec<f64>>, PoseSpace)> = sets
+        .iter()
+        .map(|&(d, n)| {
+            let points = inputs::build_set(d, n);
+            let space = PoseSpace::build(&points, &unit_box(d)).unwrap();
+            (d, n, points, space)
+        })
+        .collect();
     let mut group = c.benchmark_group("batch");
     group
         .sample_size(20)
         .warm_up_time(Duration::from_millis(300))
         .measurement_time(Duration::from_secs(2));
-    for (d, n) in sets {
-        let points = inputs::build_set(d, n);
-        let space = PoseSpace::build(&points, &unit_box(d)).unwrap();
-        let batch = inputs::query_batch(&points, 10_000);
+    for (d, n, points, space) in &spaces {
+        let (d, n) = (*d, *n);
+        let batch = inputs::query_batch(points, 10_000);
         let mut out = BatchWeights::default();
         group.throughput(Throughput::Elements(10_000));
         group.bench_function(BenchmarkId::new(format!("d{d}"), n), |b| {
@@ -83,10 +91,9 @@ fn queries(c: &mut Criterion) {
         .sample_size(20)
         .warm_up_time(Duration::from_millis(300))
         .measurement_time(Duration::from_secs(2));
-    for (d, n) in sets {
-        let points = inputs::build_set(d, n);
-        let space = PoseSpace::build(&points, &unit_box(d)).unwrap();
-        let path = drag_path(&points, 4096);
+    for (d, n, points, space) in &spaces {
+        let (d, n) = (*d, *n);
+        let path = drag_path(points, 4096);
         group.throughput(Throughput::Elements(4096));
         group.bench_function(BenchmarkId::new(format!("d{d}"), n), |b| {
             b.iter(|| {
