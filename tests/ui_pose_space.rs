@@ -96,6 +96,21 @@ fn click(h: &mut Harness<'_, State>, at: Pos2) {
     h.run();
 }
 
+/// Steps the view until its worker's slice has arrived (at most `tries` steps of 10 ms).
+fn wait_for_slice(h: &mut Harness<'_, State>, tries: usize) {
+    for _ in 0..tries {
+        if h.state().view.last_slice_millis().is_some() && !h.state().view.is_computing() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+        h.step();
+    }
+    assert!(
+        h.state().view.last_slice_millis().is_some(),
+        "no slice arrived"
+    );
+}
+
 fn pose_index(region: &Region, name: &str) -> usize {
     region.poses.iter().position(|p| p.name == name).unwrap()
 }
@@ -184,17 +199,7 @@ fn the_slice_arrives_from_its_worker_and_drags_like_the_projection() {
     state.view.mode = ViewMode::Slice;
     let mut h = harness(state);
     h.run();
-    for _ in 0..500 {
-        if h.state().view.last_slice_millis().is_some() && !h.state().view.is_computing() {
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(10));
-        h.step();
-    }
-    assert!(
-        h.state().view.last_slice_millis().is_some(),
-        "no slice arrived"
-    );
+    wait_for_slice(&mut h, 500);
     let marker = h.state().view.marker_position().unwrap();
     drag(&mut h, marker, marker + Vec2::new(-30.0, 0.0));
     let s = h.state();
@@ -324,17 +329,7 @@ fn a_6d_region_works_in_every_mode() {
         assert!(h.state().view.sample_position(7).is_some(), "{mode:?}");
     }
     h.state_mut().view.mode = ViewMode::Slice;
-    for _ in 0..1000 {
-        if h.state().view.last_slice_millis().is_some() && !h.state().view.is_computing() {
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(10));
-        h.step();
-    }
-    assert!(
-        h.state().view.last_slice_millis().is_some(),
-        "no slice arrived"
-    );
+    wait_for_slice(&mut h, 1000);
     let marker = h.state().view.marker_position().unwrap();
     drag(&mut h, marker, marker + Vec2::new(20.0, 20.0));
     let v = &h.state().values;
