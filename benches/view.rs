@@ -7,10 +7,11 @@
 mod inputs;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use posespace::demo::DEMO_PROJECT_JSON;
 use posespace::interp::{
     BuildOptions, Locator, PoseSpace, Rbf, RbfKernel, Slice, SliceSpec, hull_section,
 };
-use posespace::rig::{RegionSpace, builtin::DEMO_PROJECT_JSON, parse_project};
+use posespace::rig::{RegionSpace, parse_project};
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;

@@ -2,6 +2,8 @@
 #![forbid(unsafe_code)]
 
 pub mod cli;
+pub mod demo;
+pub mod fileio;
 pub mod gpu;
 pub mod interp;
 pub mod mesh;

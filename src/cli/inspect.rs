@@ -43,8 +43,9 @@ pub use mesh_report::MeshReport;
 pub use project_report::{CoverageSettings, ProjectReport};
 
 use super::{CliError, Output};
+use crate::demo;
 use crate::mesh::{MeshAsset, import_gltf};
-use crate::rig::{LoadedProject, builtin, load_project};
+use crate::rig::{LoadedProject, load_project};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -125,7 +126,7 @@ pub fn report(args: &InspectArgs) -> Result<InspectReport, CliError> {
         step: args.step,
     };
     let Some(path) = &args.file else {
-        let demo = builtin::demo_project().map_err(|e| CliError::internal(e.to_string()))?;
+        let demo = demo::demo_project().map_err(|e| CliError::internal(e.to_string()))?;
         let mesh_file = demo.project.mesh.clone();
         return Ok(project_report(&demo, mesh_file, true, settings));
     };

@@ -124,7 +124,7 @@ pub fn load_project_or_demo(
 ) -> Result<crate::rig::LoadedProject, CliError> {
     match path {
         Some(p) => crate::rig::load_project(p).map_err(|e| CliError::input(e.to_string())),
-        None => crate::rig::builtin::demo_project().map_err(|e| CliError::internal(e.to_string())),
+        None => crate::demo::demo_project().map_err(|e| CliError::internal(e.to_string())),
     }
 }
 

@@ -18,7 +18,6 @@ mod base64;
 mod bounds;
 mod buffers;
 pub mod deform;
-pub mod demo;
 mod error;
 mod glb;
 mod gltf_export;
@@ -44,7 +43,7 @@ pub use gltf_import::{import_gltf, import_gltf_slice};
 pub use normals::area_weighted_normals;
 pub use pose::ScenePose;
 pub use shapes::ShapeInfo;
-pub use skeleton::{Node, Skin};
+pub use skeleton::{Node, Skin, world_from_local};
 pub use transform::Transform;
 
 /// Everything imported from one glTF file.
@@ -213,7 +212,7 @@ impl MeshAsset {
     /// Nodes beyond `locals.len()` use their rest transform. Safe on any hierarchy, even a
     /// cyclic one built by hand (a cycle is cut where it closes).
     pub fn world_from_local(&self, locals: &[Transform]) -> Vec<Mat4> {
-        skeleton::world_from_local(&self.nodes, locals)
+        world_from_local(&self.nodes, locals)
     }
 
     /// Every morph target of every mesh as a named shape, `"{mesh}/{target}"`, unique across

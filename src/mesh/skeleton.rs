@@ -55,7 +55,7 @@ impl Skin {
 /// World matrices of all `nodes`, with `locals[i]` as node `i`'s local transform (rest
 /// transform where `locals` is short). Iterative, so deep chains cannot overflow the stack,
 /// and a parent cycle is cut where it closes instead of looping.
-pub(crate) fn world_from_local(nodes: &[Node], locals: &[Transform]) -> Vec<Mat4> {
+pub fn world_from_local(nodes: &[Node], locals: &[Transform]) -> Vec<Mat4> {
     let local = |i: usize| -> Mat4 {
         locals
             .get(i)

@@ -8,7 +8,6 @@
 use super::evaluate::{RegionError, RigEvaluator};
 use super::project::Project;
 use crate::interp::Locator;
-use std::ops::Range;
 use thiserror::Error;
 
 /// Why a frame could not be baked.
@@ -86,11 +85,6 @@ impl Baker {
     /// The `region/dof` name of every frame value, in frame order (the animation CSV's column names).
     pub fn dof_names(&self) -> Vec<String> {
         self.names.iter().map(|(r, d)| format!("{r}/{d}")).collect()
-    }
-
-    /// Where region `region`'s DOFs sit in a frame.
-    pub fn region_range(&self, region: usize) -> Range<usize> {
-        self.offsets[region]..self.offsets[region + 1]
     }
 
     /// Forgets where the last frame landed (before baking an unrelated animation).
@@ -178,7 +172,7 @@ pub fn default_frame(project: &Project) -> Vec<f64> {
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
-    use crate::rig::builtin::demo_project;
+    use crate::demo::demo_project;
 
     #[test]
     fn a_sample_pose_turns_its_shape_fully_on() {

@@ -2,9 +2,7 @@
 
 use super::project::Project;
 use super::region::{ExtrapolationSetting, Region};
-use crate::interp::{
-    BuildError, BuildOptions, Evaluation, Extrapolation, Locator, PoseSpace, QueryError,
-};
+use crate::interp::{BuildError, BuildOptions, Extrapolation, Locator, PoseSpace};
 use thiserror::Error;
 
 /// A region's pose space could not be built.
@@ -114,16 +112,6 @@ impl RigEvaluator {
             .map(|r| RegionSpace::build(r, &shapes))
             .collect::<Result<_, _>>()?;
         Ok(Self { regions, shapes })
-    }
-
-    /// The weights and location of region `region` at `values` (one per DOF).
-    pub fn evaluate_region(
-        &self,
-        region: usize,
-        values: &[f64],
-        locator: &mut Locator,
-    ) -> Result<Evaluation, QueryError> {
-        self.regions[region].space.evaluate(values, locator)
     }
 
     /// Shape weights (one per column) for per-region DOF values, written to `out`. Regions whose values

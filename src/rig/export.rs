@@ -265,7 +265,7 @@ pub fn export_all(project: &Project) -> Result<Vec<RegionSetup>, SetupError> {
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
-    use crate::rig::builtin::demo_project;
+    use crate::demo::demo_project;
 
     #[test]
     fn the_demo_exports_its_samples_and_a_full_rank_frame() {

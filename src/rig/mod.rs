@@ -1,7 +1,6 @@
 //! The rig model: regions, DOFs, poses, shape assignments, the project file and its validation.
 
 pub mod bake;
-pub mod builtin;
 pub mod clip;
 pub mod dof;
 pub mod driver;

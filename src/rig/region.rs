@@ -101,23 +101,8 @@ pub struct Region {
 }
 
 impl Region {
-    /// Index of the DOF called `name`.
-    pub fn dof_index(&self, name: &str) -> Option<usize> {
-        self.dofs.iter().position(|d| d.name == name)
-    }
-
     /// The DOFs' default values: the rest pose of the region.
     pub fn default_values(&self) -> Vec<f64> {
         self.dofs.iter().map(|d| d.default).collect()
-    }
-
-    /// The channels of `joint` driven by this region, with their values taken from `values`.
-    pub fn joint_channels(&self, joint: &str, values: &[f64]) -> Vec<(Channel, f64)> {
-        self.dofs
-            .iter()
-            .zip(values)
-            .filter(|(d, _)| d.joint == joint)
-            .map(|(d, &v)| (d.channel, v))
-            .collect()
     }
 }

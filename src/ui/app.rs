@@ -10,9 +10,9 @@ use super::pose_space::{
     PoseSpaceAction, PoseSpaceInput, PoseSpaceView, pose_space_view_ui, weight_curves_ui,
 };
 use super::viewport::Viewport;
+use crate::demo::{DEMO_MESH_GLB, demo_project};
 use crate::interp::Evaluation;
 use crate::mesh::{MeshAsset, ScenePose};
-use crate::rig::builtin::{DEMO_MESH_GLB, demo_project};
 use crate::rig::{PoseDriver, Project, linked_dofs, load_project, save_project};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -628,8 +628,8 @@ impl EditorApp {
         let written = crate::rig::export::export_region(&self.doc.project, self.region)
             .map_err(|e| e.to_string())
             .and_then(|setup| {
-                crate::cli::output::write_file_atomically(path, setup.to_json())
-                    .map_err(|e| e.message)
+                crate::fileio::write_atomically(path, setup.to_json().as_bytes(), false)
+                    .map_err(|e| format!("{}: cannot write: {e}", path.display()))
             });
         match written {
             Ok(()) => {
@@ -902,5 +902,9 @@ fn save_screenshot(image: &egui::ColorImage, path: &Path) -> Result<(), String> 
     let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
     let rgba =
         image::RgbaImage::from_raw(w as u32, h as u32, bytes).ok_or("screenshot size mismatch")?;
-    crate::cli::output::write_png_atomically(&rgba, path).map_err(|e| e.message)
+    let mut png = std::io::Cursor::new(Vec::new());
+    rgba.write_to(&mut png, image::ImageFormat::Png)
+        .map_err(|e| format!("{}: cannot encode the screenshot: {e}", path.display()))?;
+    crate::fileio::write_atomically(path, png.get_ref(), false)
+        .map_err(|e| format!("{}: cannot write: {e}", path.display()))
 }

@@ -1,0 +1,12 @@
+//! The engine's tests: hand-made cases, properties over random sets, the comparisons with scipy and
+//! spade, the RBF baseline, the benchmark inputs, and the layering of the crate's modules.
+// A failing unwrap is how a test fails; tests print the figures they measure.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::print_stderr)]
+
+mod against_scipy;
+mod against_spade;
+mod bench_inputs;
+mod cases;
+mod layering;
+mod properties;
+mod rbf;

@@ -1,0 +1,12 @@
+//! The files posespace reads and writes: glTF import (real models made by others, crafted and hostile
+//! files) and export, the project file, mirroring, exported setups read by an independent runtime,
+//! and the built-in demo character.
+// A failing unwrap is how a test fails; tests print the figures they measure.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::print_stderr)]
+
+mod demo;
+mod export_runtime;
+mod gltf_export;
+mod gltf_import;
+mod mirror;
+mod project_file;
