@@ -94,7 +94,7 @@ fn violations(module: &str, file: &str, text: &str) -> Vec<String> {
 fn every_module_imports_only_the_layers_below_it() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut all = Vec::new();
-    let mut modules = 0;
+    let mut modules = std::collections::BTreeSet::new();
     for entry in std::fs::read_dir(&src).unwrap() {
         let path = entry.unwrap().path();
         let Some(stem) = path.file_stem().and_then(|s| s.to_str()) else {
@@ -103,19 +103,19 @@ fn every_module_imports_only_the_layers_below_it() {
         if stem == "lib" || stem == "main" {
             continue;
         }
+        // `src/x.rs` and `src/x/` are both module `x`: each is scanned as its own entry.
         let mut files = Vec::new();
         rust_files(&path, &mut files);
-        if path.is_dir() {
-            // `src/x.rs` beside `src/x/` is the same module.
-            rust_files(&path.with_extension("rs"), &mut files);
-        }
-        modules += 1;
+        modules.insert(stem.to_owned());
         for file in files {
             let text = std::fs::read_to_string(&file).unwrap();
             all.extend(violations(stem, &file.display().to_string(), &text));
         }
     }
-    assert!(modules >= ALLOWED.len(), "src/ modules not found");
+    assert!(
+        modules.len() >= ALLOWED.len(),
+        "src/ modules not found: {modules:?}"
+    );
     assert!(all.is_empty(), "layering violations:\n{}", all.join("\n"));
 }
 
