@@ -174,8 +174,11 @@ fn case(
     let spec = json!({ "orders": orders, "poses": script_poses, "shapes": shapes, "edits": EDITS });
     std::fs::write(dir.join("poses.json"), spec.to_string()).unwrap();
 
+    let user_scripts = dir.join("user-scripts");
+    std::fs::create_dir_all(&user_scripts).unwrap();
     let mut blender_run = Command::new(&blender);
     blender_run
+        .env("BLENDER_USER_SCRIPTS", &user_scripts)
         .args([
             "-b",
             "--factory-startup",

@@ -289,7 +289,16 @@ fn the_standalone_evaluator_gives_the_engines_weights_and_channels() {
             }));
         }
     }
-    let spec = json!({ "cases": spec_cases, "channels": channels, "compose": compose });
+    let demo_json = export_region(&demo_project().unwrap().project, 0)
+        .unwrap()
+        .to_json();
+    let bad = bad_setups(&demo_json);
+    let spec = json!({
+        "cases": spec_cases,
+        "channels": channels,
+        "compose": compose,
+        "bad": bad.iter().map(|b| b.0.clone()).collect::<Vec<_>>(),
+    });
     std::fs::write(dir.join("cases.json"), spec.to_string()).unwrap();
     run(Command::new(&python)
         .arg(scripts().join("evaluate_cases.py"))
@@ -352,5 +361,65 @@ fn the_standalone_evaluator_gives_the_engines_weights_and_channels() {
             "{order:?} {values:?}: posespace {q:?}, python {p:?}"
         );
     }
+    let refusals: Vec<Option<String>> = serde_json::from_value(out["refusals"].clone()).unwrap();
+    assert_eq!(refusals.len(), bad.len());
+    for ((_, needle), message) in bad.iter().zip(&refusals) {
+        let message = message.as_deref().unwrap_or("accepted");
+        assert!(
+            message.starts_with("bad.json") && message.contains(needle),
+            "{message} names {needle}"
+        );
+    }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Broken variants of a setup's JSON text, each with what its refusal must name.
+fn bad_setups(json: &str) -> Vec<(String, &'static str)> {
+    let value: Value = serde_json::from_str(json).unwrap();
+    let with = |path: &[&str], index: Option<usize>, new: Value| {
+        let mut v = value.clone();
+        let mut at = &mut v;
+        for key in path {
+            at = &mut at[*key];
+        }
+        match index {
+            Some(i) => at[i] = new,
+            None => *at = new,
+        }
+        v.to_string()
+    };
+    let vertices = value["vertices"].as_array().unwrap().len();
+    vec![
+        (json[..json.len() / 2].to_owned(), "not valid JSON"),
+        (with(&["version"], None, json!(2)), "version: is 2, newer"),
+        (
+            with(&["format"], None, json!("posespace-project")),
+            "format: is 'posespace-project'",
+        ),
+        (
+            with(&["simplices"], Some(0), json!([0, 1, 2, vertices])),
+            "simplices[0][3]: is not an index below",
+        ),
+        (
+            with(&["simplices"], Some(0), json!([0, 1])),
+            "simplices[0]: has 2 indices, expected 4",
+        ),
+        (
+            with(&["working_frame", "origin"], None, json!([0.5, 0.5])),
+            "working_frame.origin: has 2 numbers, expected 3",
+        ),
+        (
+            with(&["working_frame", "origin"], Some(0), json!("NAN")).replace("\"NAN\"", "NaN"),
+            "working_frame.origin[0]: is not a finite number",
+        ),
+        (
+            with(&["dofs"], Some(1), json!({"name": "x"})),
+            "dofs[1].channel: is missing",
+        ),
+        (
+            with(&["extrapolation", "mode"], None, json!("wrap")),
+            "extrapolation.mode: unknown mode 'wrap'",
+        ),
+        ("[]".to_owned(), "holds no setup"),
+    ]
 }

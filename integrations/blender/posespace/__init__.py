@@ -300,7 +300,7 @@ def _update(scene, depsgraph):
             try:
                 values = region_values(runtime, item.armature, depsgraph)
                 runtime.weights = runtime.evaluator.weights(values)
-            except (ValueError, ArithmeticError, ReferenceError) as e:
+            except Exception as e:  # noqa: BLE001 - a handler must never raise into Blender
                 runtime.error = "evaluation failed: %s" % e
                 continue
             for targets, w in zip(runtime.columns, runtime.weights):

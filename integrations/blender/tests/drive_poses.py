@@ -1,20 +1,23 @@
-"""Headless Blender half of tests/blender_addon.rs (run by it, not by hand):
+"""Headless Blender half of tests/blender/addon.rs (run by it, not by hand):
 
-    blender -b --factory-startup --python-exit-code 1 --python drive_poses.py -- \
-        ADDON_PARENT GLB SETUP POSES_JSON OUT_DIR BONE_DIR [BAD_SETUP...]
+    BLENDER_USER_SCRIPTS=SCRATCH blender -b --factory-startup --python-exit-code 1 \
+        --python drive_poses.py -- ADDON_PARENT GLB SETUP POSES_JSON OUT_DIR BONE_DIR [BAD_SETUP...]
 
-Imports GLB with Blender's glTF importer (its "Bone Dir" option BONE_DIR: with TEMPERANCE, Blender's
-default, the setup import is given GLB for the joints' rest frames; with BLENDER it is not), registers the posespace add-on from ADDON_PARENT, tries each
-BAD_SETUP (each must be refused with a report, never a traceback), imports SETUP, keys the bones at
-the poses of POSES_JSON on frames 1..N, plays them back with frame_set and records for every frame
-the shape key values and the evaluated mesh (armature and shape keys, world space, glTF axes). Then
-it drops the keys, sets the first poses by hand (a bone edit) and records the key values the
-depsgraph handler set. Writes OUT_DIR/result.json, OUT_DIR/rest.f32 and OUT_DIR/posed.f32.
+Installs the add-on from a zip of ADDON_PARENT/posespace through Blender's preferences, imports GLB
+with Blender's glTF importer (its "Bone Dir" option BONE_DIR: with TEMPERANCE, Blender's default, the
+setup import is given GLB for the joints' rest frames; with BLENDER it is not), tries each BAD_SETUP
+(each must be refused with a report, never a traceback), imports SETUP, keys the bones at the poses
+of POSES_JSON on frames 1..N, plays them back with frame_set and records for every frame the shape
+key values and the evaluated mesh (armature and shape keys, world space, glTF axes). Then it drops
+the keys, sets the first poses by hand (a bone edit) and records the key values the depsgraph
+handler set, draws the panel, and switches the regions off. Writes OUT_DIR/result.json,
+OUT_DIR/rest.f32 and OUT_DIR/posed.f32.
 """
 
 import json
 import os
 import sys
+import zipfile
 
 import numpy
 
@@ -26,14 +29,22 @@ args = sys.argv[sys.argv.index("--") + 1 :]
 addon_parent, glb, setup_path, poses_path, out_dir, bone_dir = args[:6]
 bad_setups = args[6:]
 gltf_file = glb if bone_dir != "BLENDER" else ""
-sys.path.insert(0, addon_parent)
 
+# Installed as a user would: the package zipped, installed and enabled through Blender's preferences
+# (the caller points BLENDER_USER_SCRIPTS at a scratch folder).
+archive = os.path.join(out_dir, "posespace.zip")
+with zipfile.ZipFile(archive, "w") as z:
+    for name in sorted(os.listdir(os.path.join(addon_parent, "posespace"))):
+        if name.endswith(".py"):
+            z.write(os.path.join(addon_parent, "posespace", name), "posespace/" + name)
+bpy.ops.wm.read_factory_settings(use_empty=True)
+bpy.ops.preferences.addon_install(filepath=archive)
+bpy.ops.preferences.addon_enable(module="posespace")
 import posespace  # noqa: E402
 from posespace import posespace_setup  # noqa: E402
 
-bpy.ops.wm.read_factory_settings(use_empty=True)
+assert posespace.__file__.startswith(os.environ["BLENDER_USER_SCRIPTS"]), posespace.__file__
 bpy.ops.import_scene.gltf(filepath=glb, bone_heuristic=bone_dir)
-posespace.register()
 scene = bpy.context.scene
 armature = next(o for o in scene.objects if o.type == "ARMATURE")
 meshes = [o for o in scene.objects if o.type == "MESH"]

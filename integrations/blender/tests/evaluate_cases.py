@@ -5,7 +5,8 @@
 CASES_JSON: {"cases": [{"setup": TEXT, "poses": [[...], ...]}], "channels": [{"q": [w, x, y, z],
 "channel": C, "order": O}], "compose": [{"values": {C: degrees}, "order": O}]}. Evaluates each case's
 poses in order with one Evaluator (so the walk from the last simplex is exercised), reads each
-channel off each rotation and composes each set of channel values, and writes the results.
+channel off each rotation, composes each set of channel values, parses each "bad" setup text (each
+must raise SetupError) and writes the results.
 """
 
 import json
@@ -18,7 +19,7 @@ import posespace_setup  # noqa: E402
 with open(sys.argv[2]) as f:
     spec = json.load(f)
 
-out = {"cases": [], "channels": [], "compose": []}
+out = {"cases": [], "channels": [], "compose": [], "refusals": []}
 for case in spec["cases"]:
     setups = posespace_setup.parse_setups(case["setup"], "case")
     runtime = posespace_setup.Evaluator(setups[0])
@@ -27,6 +28,13 @@ for c in spec["channels"]:
     out["channels"].append(posespace_setup.channel_from_rotation(tuple(c["q"]), c["channel"], c["order"]))
 for c in spec["compose"]:
     out["compose"].append(list(posespace_setup.rotation_from_channels(c["values"], c["order"])))
+
+for text in spec.get("bad", []):
+    try:
+        posespace_setup.parse_setups(text, "bad.json")
+        out["refusals"].append(None)
+    except posespace_setup.SetupError as e:
+        out["refusals"].append(str(e))
 
 with open(sys.argv[3], "w") as f:
     json.dump(out, f)
