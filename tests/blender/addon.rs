@@ -1,6 +1,6 @@
 //! Headless Blender with the add-on: it imports `assets/demo_arm.glb` with Blender's own glTF
 //! importer, loads the setup `posespace export` wrote, plays 200 seeded random poses of the whole
-//! DOF box back from keyframes and sets some by hand. Its shape key values equal `posespace bake` of
+//! DOF box back from keyframes, renders a few and sets some by hand. Its shape key values equal `posespace bake` of
 //! the same poses, and Blender's evaluated mesh (its armature deformation and shape keys) equals
 //! posespace's deformed mesh: the two agree on the joints' channels, Euler orders and swing-twist.
 
@@ -18,6 +18,8 @@ use std::process::Command;
 const POSES: usize = 200;
 /// Poses also set by hand (a bone edit, no animation).
 const EDITS: usize = 5;
+/// Frames rendered (Cycles, 4 x 4 pixels).
+const RENDERS: usize = 3;
 
 fn posespace() -> Command {
     Command::new(env!("CARGO_BIN_EXE_posespace"))
@@ -171,7 +173,7 @@ fn case(
             Value::Object(joints)
         })
         .collect();
-    let spec = json!({ "orders": orders, "poses": script_poses, "shapes": shapes, "edits": EDITS });
+    let spec = json!({ "orders": orders, "poses": script_poses, "shapes": shapes, "edits": EDITS, "renders": RENDERS });
     std::fs::write(dir.join("poses.json"), spec.to_string()).unwrap();
 
     let user_scripts = dir.join("user-scripts");
@@ -201,8 +203,8 @@ fn case(
     let result: Value =
         serde_json::from_slice(&std::fs::read(dir.join("result.json")).unwrap()).unwrap();
 
-    // Shape key values, on playback and after bone edits, against the bake.
-    for (what, rows) in [("played", POSES), ("edited", EDITS)] {
+    // Shape key values, on playback, after bone edits and when rendering, against the bake.
+    for (what, rows) in [("played", POSES), ("edited", EDITS), ("rendered", RENDERS)] {
         let got: Vec<Vec<f64>> = serde_json::from_value(result[what].clone()).unwrap();
         assert_eq!(got.len(), rows, "{name}: {what} rows");
         let mut worst = 0.0f64;
@@ -299,6 +301,12 @@ fn blender_drives_the_demo_exactly_as_posespace_and_refuses_bad_setups() {
     }
     assert_eq!(result["regions_after_refusals"], json!(0));
     assert_eq!(result["regions"], json!(["arm"]));
+    // Saved and reopened, the scene drives its shape keys again.
+    let reloaded: Vec<f64> = serde_json::from_value(result["reloaded"].clone()).unwrap();
+    assert_eq!(reloaded.len(), outcome.bake[1].len());
+    for (a, b) in reloaded.iter().zip(&outcome.bake[1]) {
+        assert!((a - b).abs() <= 1e-6, "reloaded {a}, bake {b}");
+    }
     // Switched off, the region's shapes are 0 whatever the bones do.
     let disabled: Vec<f64> = serde_json::from_value(result["disabled"].clone()).unwrap();
     assert_eq!(disabled.len(), outcome.bake[0].len());

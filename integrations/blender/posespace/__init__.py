@@ -442,8 +442,20 @@ def _menu_import(self, _context):
 _CLASSES = (PosespaceRegion, IMPORT_SCENE_OT_posespace_setup, POSESPACE_OT_remove_region, VIEW3D_PT_posespace)
 
 
+def _numpy_bool_alias():
+    """Blender 3.4's own glTF importer still uses `numpy.bool`, which numpy 1.24 removed (Debian 12
+    ships both): give it back, so that the glTF import the add-on works with does not fail."""
+    try:
+        import numpy
+    except ImportError:
+        return
+    if "bool" not in numpy.__dict__:
+        numpy.bool = bool
+
+
 def register():
     """Registers the importer, the panel, the scene data and the handlers."""
+    _numpy_bool_alias()
     for cls in _CLASSES:
         bpy.utils.register_class(cls)
     bpy.types.Scene.posespace_regions = CollectionProperty(type=PosespaceRegion)

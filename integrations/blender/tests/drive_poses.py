@@ -8,9 +8,10 @@ with Blender's glTF importer (its "Bone Dir" option BONE_DIR: with TEMPERANCE, B
 setup import is given GLB for the joints' rest frames; with BLENDER it is not), tries each BAD_SETUP
 (each must be refused with a report, never a traceback), imports SETUP, keys the bones at the poses
 of POSES_JSON on frames 1..N, plays them back with frame_set and records for every frame the shape
-key values and the evaluated mesh (armature and shape keys, world space, glTF axes). Then it drops
+key values and the evaluated mesh (armature and shape keys, world space, glTF axes), and renders the
+first frames. Then it drops
 the keys, sets the first poses by hand (a bone edit) and records the key values the depsgraph
-handler set, draws the panel, and switches the regions off. Writes OUT_DIR/result.json,
+handler set, draws the panel, switches the regions off and on, and saves and reopens the file. Writes OUT_DIR/result.json,
 OUT_DIR/rest.f32 and OUT_DIR/posed.f32.
 """
 
@@ -19,11 +20,8 @@ import os
 import sys
 import zipfile
 
+import bpy
 import numpy
-
-numpy.bool = bool  # Blender 3.4's glTF importer still uses the alias numpy 1.24 removed.
-
-import bpy  # noqa: E402
 
 args = sys.argv[sys.argv.index("--") + 1 :]
 addon_parent, glb, setup_path, poses_path, out_dir, bone_dir = args[:6]
@@ -42,6 +40,9 @@ bpy.ops.preferences.addon_install(filepath=archive)
 bpy.ops.preferences.addon_enable(module="posespace")
 import posespace  # noqa: E402
 from posespace import posespace_setup  # noqa: E402
+
+# Enabling the add-on gave Blender's glTF importer back the numpy.bool alias it needs (numpy 1.24).
+assert "bool" in numpy.__dict__
 
 assert posespace.__file__.startswith(os.environ["BLENDER_USER_SCRIPTS"]), posespace.__file__
 bpy.ops.import_scene.gltf(filepath=glb, bone_heuristic=bone_dir)
@@ -116,6 +117,23 @@ with open(os.path.join(out_dir, "posed.f32"), "wb") as posed:
         played.append(key_values())
         evaluated_positions().tofile(posed)
 
+# Rendering the first frames (Cycles, 4 x 4 pixels, one sample): the shape key values each frame
+# renders with.
+rendered = []
+bpy.app.handlers.render_post.append(lambda *_: rendered.append(key_values()))
+camera = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
+scene.collection.objects.link(camera)
+scene.camera = camera
+scene.render.engine = "CYCLES"
+scene.cycles.samples = 1
+scene.cycles.use_denoising = False
+scene.render.resolution_x = scene.render.resolution_y = 4
+scene.frame_start, scene.frame_end = 1, spec["renders"]
+scene.render.filepath = os.path.join(out_dir, "render", "frame")
+scene.frame_set(len(poses))
+bpy.ops.render.render(animation=True)
+bpy.app.handlers.render_post.clear()
+
 # A bone edit without animation: the depsgraph handler follows.
 armature.animation_data_clear()
 edited = []
@@ -162,14 +180,27 @@ disabled = key_values()
 for item in scene.posespace_regions:
     item.enabled = True
 
+# Saved and opened again, the scene still drives its shape keys.
+regions_in_scene = [item.region for item in scene.posespace_regions]
+bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out_dir, "scene.blend"))
+bpy.ops.wm.open_mainfile(filepath=os.path.join(out_dir, "scene.blend"))
+scene = bpy.context.scene
+armature = next(o for o in scene.objects if o.type == "ARMATURE")
+mesh_obj = next(o for o in scene.objects if o.type == "MESH")
+pose_bones(poses[1])
+bpy.context.view_layer.update()
+reloaded = key_values()
+
 with open(os.path.join(out_dir, "result.json"), "w") as f:
     json.dump(
         {
             "refusals": refusals,
             "regions_after_refusals": regions_after_refusals,
-            "regions": [item.region for item in scene.posespace_regions],
+            "regions": regions_in_scene,
+            "reloaded": reloaded,
             "played": played,
             "edited": edited,
+            "rendered": rendered,
             "panel_weights": panel_weights,
             "panel": labels,
             "disabled": disabled,
