@@ -85,7 +85,7 @@ class Runtime:
         self.error = error
 
 
-# Runtimes by (scene name, region name, hash of the JSON text); rebuilt after a file load.
+# Runtimes by (scene name, region name, hashes of the JSON texts); rebuilt after a file load.
 _RUNTIMES = {}
 _BUSY = [False]
 
@@ -363,17 +363,17 @@ class IMPORT_SCENE_OT_posespace_setup(bpy.types.Operator, ImportHelper):
             self.report({"ERROR"}, "%s: %s" % (self.filepath, "; ".join(problems)))
             return {"CANCELLED"}
         try:
-            frames = bone_frames(armature, {d.joint for s in setups for d in s.dofs}, self.gltf_file)
+            gltf = bpy.path.abspath(self.gltf_file) if self.gltf_file else ""
+            frames = bone_frames(armature, {d.joint for s in setups for d in s.dofs}, gltf)
         except SetupError as e:
             self.report({"ERROR"}, str(e))
             return {"CANCELLED"}
-        texts = _setup_texts(self.filepath)
         regions = context.scene.posespace_regions
-        for setup, text in zip(setups, texts):
+        for setup in setups:
             index = next((i for i, r in enumerate(regions) if r.region == setup.region), None)
             item = regions[index] if index is not None else regions.add()
             item.region = setup.region
-            item.setup_json = text
+            item.setup_json = json.dumps(setup.raw)
             item.source = self.filepath
             item.armature = armature
             item.bone_frames = json.dumps({j: list(frames[j]) for d in setup.dofs for j in [d.joint] if j in frames})
@@ -381,14 +381,6 @@ class IMPORT_SCENE_OT_posespace_setup(bpy.types.Operator, ImportHelper):
         _update(context.scene, context.evaluated_depsgraph_get())
         self.report({"INFO"}, "posespace: %d region(s) drive %s" % (len(setups), armature.name))
         return {"FINISHED"}
-
-
-def _setup_texts(path):
-    """Each setup of the (already checked) file as JSON text of its own, for the scene to keep."""
-    with open(path, "rb") as f:
-        data = json.loads(f.read().decode("utf-8"))
-    items = data if isinstance(data, list) else [data]
-    return [json.dumps(item) for item in items]
 
 
 class POSESPACE_OT_remove_region(bpy.types.Operator):

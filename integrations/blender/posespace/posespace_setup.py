@@ -68,6 +68,8 @@ class RegionSetup:
     def __init__(self, obj, where):
         check = _Checker(where)
         check.object(obj, "")
+        #: The setup's JSON object as read (to keep or write out again).
+        self.raw = obj
         fmt = check.field(obj, "", "format", str)
         if fmt != SETUP_FORMAT:
             check.fail("format", "is %r, not %r" % (fmt, SETUP_FORMAT))
