@@ -318,8 +318,9 @@ fn blender_drives_the_demo_exactly_as_posespace_and_refuses_bad_setups() {
     // The panel lists the region, its switch and its live weights (the last edit's).
     let panel: Vec<String> = serde_json::from_value(result["panel"].clone()).unwrap();
     assert!(panel.contains(&"[x] arm".to_owned()), "{panel:?}");
-    let shown = format!("arm/elbow_90  {:.3}", outcome.bake[EDITS - 1][0]);
-    assert!(panel.contains(&shown), "{panel:?} shows {shown}");
+    let at = panel.iter().position(|l| l == "arm/elbow_90").unwrap();
+    let shown = format!("{:.3}", outcome.bake[EDITS - 1][0]);
+    assert_eq!(panel[at + 1], shown, "{panel:?}");
     let panel: Vec<f64> = serde_json::from_value(result["panel_weights"]["arm"].clone()).unwrap();
     for (a, b) in panel.iter().zip(&outcome.bake[EDITS - 1]) {
         assert!((a - b).abs() <= 1e-6, "panel {a}, bake {b}");

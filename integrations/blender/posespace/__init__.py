@@ -424,7 +424,9 @@ class VIEW3D_PT_posespace(bpy.types.Panel):
             box.label(text="Armature: %s" % (item.armature.name if item.armature else "none"))
             col = box.column(align=True)
             for shape, w in zip(runtime.setup.shapes, runtime.weights):
-                col.label(text="%s  %.3f" % (shape, w))
+                row = col.split(factor=0.8)
+                row.label(text=shape)
+                row.label(text="%.3f" % w)
 
 
 def _menu_import(self, _context):

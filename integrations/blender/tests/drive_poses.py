@@ -165,6 +165,9 @@ class Layout:
     def column(self, **kwargs):
         return self
 
+    def split(self, **kwargs):
+        return self
+
 
 labels = []
 posespace.VIEW3D_PT_posespace.draw(type("Panel", (), {"layout": Layout(labels)})(), bpy.context)
