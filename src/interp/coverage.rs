@@ -53,8 +53,9 @@ pub struct Suggestion {
     /// Its distance from the current hull, normalised units (always positive: it is a new pose).
     pub distance: f64,
     /// The fraction of the box the hull would grow by if this pose were sculpted. Exact when the samples
-    /// and the pose lie in the box and the samples span at least `d - 1` dimensions; 0 when they span
-    /// fewer (one more pose cannot give the hull volume).
+    /// and the pose lie in the box and the samples span at least `d - 1` dimensions (with one DOF a single
+    /// sample spans `d - 1 = 0`: the gain is the segment to the pose); 0 when they span fewer (one more
+    /// pose cannot give the hull volume).
     pub added_coverage: f64,
 }
 
@@ -271,7 +272,8 @@ enum HullGeometry {
         dim: usize,
     },
     /// Rank `d - 1`: the hull is a flat `(d - 1)`-polytope; a pose at height `h` off its hyperplane makes a
-    /// pyramid of volume `area · h / d`.
+    /// pyramid of volume `area · h / d`. With one DOF the hull is a single point (`area` 1) and the
+    /// pyramid the segment from it.
     Flat {
         area: f64,
         origin: Vec<f64>,
@@ -306,7 +308,17 @@ impl HullGeometry {
                 })
                 .collect();
             HullGeometry::Facets { planes, dim: d }
-        } else if k + 1 == d && k > 0 {
+        } else if k + 1 == d && k == 0 {
+            // One DOF and one sample: the hull is a point, whose 0-dimensional volume is 1 (a point
+            // counts itself), and a second pose makes a segment of length `height`. Without this case
+            // the sum over simplices below is empty (a single sample has no triangulation), the gain read
+            // 0 and the panel said "adds 0.0 %" for a pose that covers the whole segment to it.
+            HullGeometry::Flat {
+                area: 1.0,
+                origin: space.normalized_sample(0).to_vec(),
+                rows: Vec::new(),
+            }
+        } else if k + 1 == d {
             let area: f64 = (0..space.num_simplices())
                 .map(|s| {
                     let vertices: Vec<Vec<f64>> = space

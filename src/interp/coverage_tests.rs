@@ -286,3 +286,48 @@ fn a_snapped_corner_that_is_already_covered_falls_back_to_the_exact_corner() {
     );
     assert!(s.added_coverage > 0.0);
 }
+
+#[test]
+fn one_dof_prediction_equals_the_coverage_after_sculpting_it() {
+    // The editor's first state for a 1-DOF region: the rest pose alone. The suggestion used to say
+    // "adds 0.0 %" and sculpting it then covered the whole segment.
+    for (ranges, rest, expected) in [
+        ([(0.0, 90.0)], 0.0, 1.0),
+        ([(-90.0, 90.0)], 0.0, 0.5),
+        ([(-37.0, 52.0)], 10.0, (10.0 + 35.0) / 89.0),
+    ] {
+        let samples = vec![vec![rest]];
+        let space = build(&samples, &ranges);
+        let before = coverage(&space, 20_000, 3);
+        assert_eq!(before.fraction, 0.0);
+        let s = suggest_next_pose(&space, &[5.0]).unwrap();
+        assert!(
+            (s.added_coverage - expected).abs() < 1e-12,
+            "{ranges:?}: predicted {} for {:?}, expected {expected}",
+            s.added_coverage,
+            s.pose
+        );
+        let after = coverage(&build(&with(&samples, &s.pose), &ranges), 20_000, 3);
+        let (lo, hi) = after.interval;
+        assert!(
+            lo <= s.added_coverage && s.added_coverage <= hi,
+            "{ranges:?}: predicted {} outside measured [{lo}, {hi}]",
+            s.added_coverage
+        );
+        // And the second step: from the segment, the prediction still matches.
+        let grown = build(&with(&samples, &s.pose), &ranges);
+        if let Some(next) = suggest_next_pose(&grown, &[5.0]) {
+            let third = coverage(
+                &build(&with(&with(&samples, &s.pose), &next.pose), &ranges),
+                20_000,
+                3,
+            );
+            let gain = third.fraction - after.fraction;
+            assert!(
+                (gain - next.added_coverage).abs() < 0.02,
+                "{ranges:?}: second gain {gain} vs predicted {}",
+                next.added_coverage
+            );
+        }
+    }
+}
