@@ -80,6 +80,41 @@ impl Camera {
         }
     }
 
+    /// Zooms by `factor` (as [`Camera::zoom`]) towards the point under the pointer at `pixel` in an
+    /// image of `size` pixels (origin top left, +y down), the way a wheel zoom should: the point of the
+    /// target's depth plane under the pointer stays under the pointer, so the rigger zooms into the
+    /// elbow by pointing at it instead of zooming at the middle and panning after. The angles are
+    /// kept; target and eye move along the line through that point. A pointer outside the image or a
+    /// degenerate size zooms at the centre.
+    pub fn zoom_towards(&mut self, factor: f32, pixel: Vec2, size: [f32; 2]) {
+        if !(factor.is_finite() && factor > 0.0) {
+            return;
+        }
+        let before = self.distance.max(Self::MIN_DISTANCE);
+        let after = (before * factor).max(Self::MIN_DISTANCE);
+        let factor = after / before;
+        let pivot = self.depth_plane_point(pixel, size).unwrap_or(self.target);
+        self.target = pivot + (self.target - pivot) * factor;
+        self.distance = after;
+    }
+
+    /// The point of the plane through the target, facing the camera, that lands on `pixel` of an image
+    /// of `size` pixels; `None` for a degenerate size or a pixel that is not finite.
+    pub fn depth_plane_point(&self, pixel: Vec2, size: [f32; 2]) -> Option<Vec3> {
+        let [width, height] = size;
+        let usable = width.is_finite() && height.is_finite() && width >= 1.0 && height >= 1.0;
+        if !(usable && pixel.is_finite()) {
+            return None;
+        }
+        let x = 2.0 * pixel.x / width - 1.0;
+        let y = 1.0 - 2.0 * pixel.y / height;
+        let half = (self.fov_y.clamp(0.01, 3.1) * 0.5).tan();
+        let distance = self.distance.max(Self::MIN_DISTANCE);
+        let in_view = Vec3::new(x * half * width / height, y * half, -1.0) * distance;
+        let world = self.view_from_world().inverse().transform_point3(in_view);
+        world.is_finite().then_some(world)
+    }
+
     /// The camera's position in world space.
     pub fn eye(&self) -> Vec3 {
         let pitch = self.pitch.clamp(-Self::MAX_PITCH, Self::MAX_PITCH);
@@ -170,6 +205,45 @@ mod tests {
                 "{p}"
             );
         }
+    }
+
+    #[test]
+    fn zoom_towards_keeps_the_point_under_the_pointer() {
+        let size = [320.0, 200.0];
+        let pixels = [320, 200];
+        for (pixel, factor) in [
+            (Vec2::new(40.0, 150.0), 0.8),
+            (Vec2::new(300.0, 10.0), 1.25),
+            (Vec2::new(160.0, 100.0), 0.5),
+        ] {
+            let mut camera = Camera {
+                target: Vec3::new(0.3, 1.2, -0.4),
+                yaw: 0.9,
+                pitch: -0.3,
+                distance: 4.0,
+                ..Camera::default()
+            };
+            let point = camera.depth_plane_point(pixel, size).unwrap();
+            let seen = camera.project(point, pixels).unwrap();
+            assert!(seen.abs_diff_eq(pixel, 1e-2), "{seen} vs {pixel}");
+            camera.zoom_towards(factor, pixel, size);
+            assert!((camera.distance - 4.0 * factor).abs() < 1e-5);
+            let after = camera.project(point, pixels).unwrap();
+            assert!(
+                after.abs_diff_eq(pixel, 1e-2),
+                "the point under the pointer moved from {pixel} to {after}"
+            );
+        }
+        // At the centre it is the plain zoom: the target stays.
+        let mut camera = Camera::default();
+        camera.zoom_towards(0.5, Vec2::new(160.0, 100.0), size);
+        assert!(camera.target.abs_diff_eq(Vec3::ZERO, 1e-5));
+        // Nonsense changes nothing.
+        let before = camera;
+        camera.zoom_towards(f32::NAN, Vec2::ZERO, size);
+        assert_eq!(camera, before);
+        camera.zoom_towards(0.5, Vec2::new(f32::NAN, 0.0), [0.0, 0.0]);
+        assert!(camera.target.abs_diff_eq(before.target, 1e-6));
     }
 
     #[test]

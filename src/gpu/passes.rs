@@ -220,6 +220,15 @@ impl MeshPasses {
         }
     }
 
+    /// The displacement the heat map shows as full red (mesh units, > 0): the view's own scale, or
+    /// the largest single delta of any shape.
+    pub fn heat_scale(&self, view: &ViewOptions) -> f32 {
+        view.heat_scale
+            .filter(|s| s.is_finite() && *s > 0.0)
+            .unwrap_or(self.max_delta)
+            .max(1e-9)
+    }
+
     fn frame_uniform(
         &self,
         camera: &Camera,
@@ -233,11 +242,7 @@ impl MeshPasses {
         let right = forward.cross(Vec3::Y).normalize_or(Vec3::X);
         let up = right.cross(forward);
         let light = (-forward * 0.8 + up * 0.6 - right * 0.45).normalize_or(Vec3::Y);
-        let heat_scale = view
-            .heat_scale
-            .filter(|s| s.is_finite() && *s > 0.0)
-            .unwrap_or(self.max_delta)
-            .max(1e-9);
+        let heat_scale = self.heat_scale(view);
         FrameUniform {
             clip_from_world: camera.clip_from_world(aspect).to_cols_array_2d(),
             eye: eye.extend(1.0).to_array(),

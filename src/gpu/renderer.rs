@@ -1,5 +1,7 @@
 //! The renderer: one per mesh asset, long-lived, drawing into its own textures.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use image::RgbaImage;
 
 use super::camera::Camera;
@@ -28,6 +30,9 @@ pub struct Renderer {
     passes: MeshPasses,
     targets: RenderTargets,
     options: RendererOptions,
+    /// Calls that waited for the GPU ([`Renderer::wait`], the read-backs), so a caller that must
+    /// never block (the editor's frame) can be held to it.
+    blocking_calls: AtomicU64,
 }
 
 impl Renderer {
@@ -62,6 +67,7 @@ impl Renderer {
                 passes,
                 targets,
                 options,
+                blocking_calls: AtomicU64::new(0),
             })
         })
         .and_then(|mut renderer| {
@@ -136,21 +142,41 @@ impl Renderer {
 
     /// Waits for the last render and returns it as an sRGB image.
     pub fn read_image(&self) -> Result<RgbaImage, GpuError> {
+        self.blocking_calls.fetch_add(1, Ordering::Relaxed);
         self.targets.read_image(&self.device, &self.queue)
     }
 
     /// Waits for the last [`Renderer::set_pose`] and returns the deformed vertices, in the
     /// form of [`crate::mesh::deform()`]'s output (world space, per part).
     pub fn read_deformed(&self) -> Result<DeformedScene, GpuError> {
+        self.blocking_calls.fetch_add(1, Ordering::Relaxed);
         self.deformer.read_deformed(&self.device, &self.queue)
     }
 
     /// Blocks until all submitted work is done (for benchmarks and tests).
     pub fn wait(&self) -> Result<(), GpuError> {
+        self.blocking_calls.fetch_add(1, Ordering::Relaxed);
         self.device
             .poll(wgpu::PollType::wait_indefinitely())
             .map(|_| ())
             .map_err(|e| GpuError::Readback(e.to_string()))
+    }
+
+    /// How many calls so far waited for the GPU ([`Renderer::wait`], [`Renderer::read_image`],
+    /// [`Renderer::read_deformed`]): 0 for a caller that never blocks.
+    pub fn blocking_calls(&self) -> u64 {
+        self.blocking_calls.load(Ordering::Relaxed)
+    }
+
+    /// The queue the renderer submits to (for [`super::FrameTiming`]).
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    /// The displacement the heat map shows as full red with `view`, in mesh units (what the
+    /// editor's legend labels).
+    pub fn heat_scale(&self, view: &ViewOptions) -> f32 {
+        self.passes.heat_scale(view)
     }
 
     /// Statistics of the uploaded scene.
