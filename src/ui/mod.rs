@@ -23,7 +23,7 @@ mod viewport;
 mod weights;
 
 pub use app::{EditorApp, EditorOptions};
-pub use viewport::Backend;
+pub use viewport::{Backend, Viewport};
 
 /// Opens the editor window and runs it until it closes.
 pub fn run(options: EditorOptions) -> Result<(), String> {

@@ -1,10 +1,14 @@
 //! The 3-D viewport: the posed mesh drawn by the GPU renderer into a texture egui shows, orbit, pan
-//! and zoom with the mouse; or, with no usable GPU, the CPU reference deformer drawn with egui's
-//! painter.
+//! and zoom (towards the pointer) with the mouse; or, with no usable GPU, the CPU reference deformer
+//! drawn with egui's painter. The frame never waits for the GPU: the draw time shown is the latest
+//! finished frame's ([`FrameTiming`]), and the heat map has a legend in scene units.
+
+mod legend;
 
 use super::cpu_view::paint_cpu_mesh;
 use crate::gpu::{
-    Camera, DeformPath, GpuError, Renderer, RendererOptions, ViewOptions, describe_adapter,
+    Camera, DeformPath, FrameTiming, GpuError, Renderer, RendererOptions, ViewOptions,
+    describe_adapter,
 };
 use crate::mesh::{Aabb, MeshAsset, ScenePose, deform};
 use eframe::egui_wgpu::{self, wgpu};
@@ -17,6 +21,7 @@ struct GpuView {
     render_state: egui_wgpu::RenderState,
     renderer: Renderer,
     texture: Option<(egui::TextureId, u64)>,
+    timing: FrameTiming,
 }
 
 /// What the viewport draws with.
@@ -37,11 +42,15 @@ pub struct Viewport {
     gpu: Option<GpuView>,
     render_state: Option<egui_wgpu::RenderState>,
     backend: Backend,
-    /// Bounds of the mesh at rest, for "frame all".
-    rest_bounds: Option<Aabb>,
+    /// The bounds the view frames: the posed mesh's when "frame all" was asked for.
+    framed: Option<Aabb>,
+    /// "Frame all" was asked for: measure the posed mesh at the next draw.
+    frame_requested: bool,
     /// The pose last drawn, the camera and size it was drawn with.
     drawn: Option<(ScenePose, Camera, ViewOptions, [u32; 2])>,
-    /// Time the last GPU update took (pose upload, compute, render, wait), in milliseconds.
+    /// Time the latest finished draw took, in milliseconds: on the GPU from the pose upload to the GPU
+    /// finishing the render (read from a completion callback, never waited for); on the CPU the
+    /// painter's time.
     pub gpu_ms: f64,
     /// Keep the mesh framed for the viewport's shape at each draw, until the user pans or zooms
     /// (the panels settle over the first frames, and a resized window should stay framed).
@@ -60,7 +69,8 @@ impl Viewport {
             gpu: None,
             render_state,
             backend: Backend::Cpu("starting".into()),
-            rest_bounds: None,
+            framed: None,
+            frame_requested: true,
             drawn: None,
             gpu_ms: 0.0,
             auto_frame: true,
@@ -77,7 +87,7 @@ impl Viewport {
     /// Switches to another mesh (a new project or an import): a new renderer, the view framed on it.
     pub fn set_asset(&mut self, asset: &MeshAsset) {
         self.drawn = None;
-        self.rest_bounds = deform(asset, &ScenePose::rest(asset)).bounds();
+        self.framed = deform(asset, &ScenePose::rest(asset)).bounds();
         self.frame_all();
         if let Some(gpu) = self.gpu.take()
             && let Some((id, _)) = gpu.texture
@@ -103,6 +113,7 @@ impl Viewport {
                             render_state: rs.clone(),
                             renderer,
                             texture: None,
+                            timing: FrameTiming::new(),
                         });
                         Backend::Gpu(name)
                     }
@@ -114,9 +125,27 @@ impl Viewport {
         };
     }
 
-    /// Frames the mesh at rest, for the viewport's shape, until the user pans or zooms.
+    /// Frames the mesh as posed at the next draw (its deformed bounds, not the rest bounds), for the
+    /// viewport's shape, and keeps it framed until the user pans or zooms.
     pub fn frame_all(&mut self) {
         self.auto_frame = true;
+        self.frame_requested = true;
+    }
+
+    /// The bounds the view frames (the posed mesh's at the last "frame all"), if the mesh has any.
+    pub fn framed_bounds(&self) -> Option<Aabb> {
+        self.framed
+    }
+
+    /// How many times the GPU renderer waited for the GPU since it was made (0: the frame never
+    /// blocks); `None` when drawing on the CPU.
+    pub fn blocking_waits(&self) -> Option<u64> {
+        self.gpu.as_ref().map(|g| g.renderer.blocking_calls())
+    }
+
+    /// How many GPU frames have finished and been timed (see [`Viewport::gpu_ms`]); `None` on the CPU.
+    pub fn timed_frames(&self) -> Option<usize> {
+        self.gpu.as_ref().map(|g| g.timing.completed())
     }
 
     /// Back to the default angles, framed.
@@ -135,8 +164,15 @@ impl Viewport {
         let size = ui.available_size().max(Vec2::splat(32.0));
         let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
         let aspect = rect.width() / rect.height();
+        if self.frame_requested {
+            self.frame_requested = false;
+            // One CPU deformation per request (a key press), not per frame.
+            if let Some(bounds) = deform(asset, pose).bounds() {
+                self.framed = Some(bounds);
+            }
+        }
         if self.auto_frame
-            && let Some(bounds) = &self.rest_bounds
+            && let Some(bounds) = &self.framed
         {
             self.camera.frame_bounds(bounds, aspect);
         }
@@ -151,6 +187,18 @@ impl Viewport {
                 Ok(Some(texture)) => {
                     let uv = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
                     ui.painter().image(texture, rect, uv, egui::Color32::WHITE);
+                    if let Some(gpu) = &self.gpu {
+                        if self.view.heatmap {
+                            let scale = gpu.renderer.heat_scale(&self.view);
+                            legend::heat_legend(&ui.painter_at(rect), rect, scale);
+                        }
+                        // One more frame lets wgpu run the completion callback (egui's submit
+                        // maintains the queue), so the draw time shown catches up.
+                        if gpu.timing.in_flight() > 0 {
+                            ui.ctx()
+                                .request_repaint_after(std::time::Duration::from_millis(30));
+                        }
+                    }
                     return;
                 }
                 Ok(None) => {}
@@ -170,6 +218,9 @@ impl Viewport {
             &self.view,
         );
         self.gpu_ms = started.elapsed().as_secs_f64() * 1e3;
+        if self.view.heatmap {
+            legend::heat_unavailable(&ui.painter_at(rect), rect);
+        }
     }
 
     fn handle_input(&mut self, ui: &egui::Ui, response: &egui::Response, rect: Rect) {
@@ -193,7 +244,18 @@ impl Viewport {
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
             if scroll != 0.0 {
-                self.camera.zoom((-scroll * 0.002).exp());
+                let factor = (-scroll * 0.002).exp();
+                match response.hover_pos() {
+                    Some(p) => {
+                        let local = p - rect.min;
+                        self.camera.zoom_towards(
+                            factor,
+                            glam::Vec2::new(local.x, local.y),
+                            [rect.width(), rect.height()],
+                        );
+                    }
+                    None => self.camera.zoom(factor),
+                }
                 self.auto_frame = false;
             }
         }
@@ -221,9 +283,12 @@ impl Viewport {
             }
             gpu.renderer.set_pose(pose)?;
             gpu.renderer.render(&self.camera, &self.view)?;
-            gpu.renderer.wait()?;
-            self.gpu_ms = started.elapsed().as_secs_f64() * 1e3;
+            // Timed by a completion callback, read at a later frame: never waited for here.
+            gpu.timing.submitted(gpu.renderer.queue(), started);
             self.drawn = Some((pose.clone(), self.camera, self.view, size));
+        }
+        if let Some(ms) = gpu.timing.last_ms() {
+            self.gpu_ms = ms;
         }
         let generation = gpu.renderer.target_generation();
         let rs = &gpu.render_state;
