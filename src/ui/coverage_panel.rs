@@ -3,6 +3,7 @@
 
 use super::app::EditorApp;
 use super::jobs::CoverageReport;
+use super::pose_space::words;
 use crate::rig::symmetry::missing_mirrors;
 
 /// Monte Carlo samples per coverage estimate.
@@ -91,7 +92,8 @@ pub fn coverage_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
     }
     if !report.slivers.is_empty() {
-        ui.label(format!("{} sliver simplices (quality below {SLIVER_QUALITY}); weights change fast across them:", report.slivers.len()));
+        ui.label(format!("{} sliver simplices (quality below {SLIVER_QUALITY}); weights change fast across them:", report.slivers.len()))
+            .on_hover_text(words::sliver(SLIVER_QUALITY));
         for sliver in report.slivers.iter().take(5) {
             let poses: Vec<String> = sliver
                 .vertices
@@ -101,15 +103,20 @@ pub fn coverage_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
                         .and_then(|d| d.evaluator().regions.get(r))
                         .and_then(|space| space.sample_pose.get(v))
                         .and_then(|&p| region.poses.get(p))
-                        .map_or_else(|| "centroid".to_owned(), |p| p.name.clone())
+                        .map_or_else(|| "(centre)".to_owned(), |p| p.name.clone())
                 })
                 .collect();
+            let mut hover = format!("{}\n\n{}", words::SIMPLEX, words::sliver(SLIVER_QUALITY));
+            if poses.iter().any(|p| p == "(centre)") {
+                hover = format!("{hover}\n\n{}", words::CENTRE);
+            }
             ui.label(format!(
                 "  simplex {}: quality {:.4} ({})",
                 sliver.simplex,
                 sliver.quality,
                 poses.join(", ")
-            ));
+            ))
+            .on_hover_text(hover);
         }
     }
     let missing = missing_mirrors(&region);

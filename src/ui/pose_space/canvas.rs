@@ -2,9 +2,10 @@
 //! testing, clicking a sample, dragging the pose, zooming and panning, and the sample tooltips.
 
 use super::PoseSpaceAction;
+use super::labels::place_labels;
 use super::plane::{PlaneFrame, format_value, pan, zoom};
 use crate::rig::Region;
-use egui::{Color32, FontId, PointerButton, Pos2, Response, Stroke, Ui, Vec2};
+use egui::{Color32, FontId, PointerButton, Pos2, Rect, Response, Stroke, Ui, Vec2};
 
 /// How close (points) the pointer must be to a mark to hit it.
 pub const HIT_RADIUS: f32 = 9.0;
@@ -29,6 +30,10 @@ pub struct Marks {
     pub samples: Vec<SampleMark>,
     /// The current pose's marker.
     pub marker: Option<Pos2>,
+    /// Text the labels must keep off: axis ticks and names.
+    pub reserved: Vec<Rect>,
+    /// The sample labels drawn, where.
+    pub labels: Vec<Rect>,
 }
 
 impl Marks {
@@ -176,8 +181,12 @@ pub struct PoseDrag {
 }
 
 /// Draws the samples: a dot in the shape's colour and, if `labels` (always for a sample that is on),
-/// the pose's name followed by its current weight; samples drawn at the same place (coincident in a
-/// projection) get their labels stacked.
+/// the pose's name followed by its current weight. Labels are placed by [`place_labels`]: beside their
+/// dot, inside the canvas (`painter`'s clip rectangle), off `marks.reserved` (the axis ticks and
+/// names), off every dot and the pose marker, and off each other; samples drawn at one place get
+/// their labels stacked. Labels of samples with a weight are placed first. Returns the labels'
+/// rectangles (for tests); a label with no room is left out.
+#[allow(clippy::too_many_arguments)]
 pub fn draw_samples(
     painter: &egui::Painter,
     marks: &Marks,
@@ -186,7 +195,7 @@ pub fn draw_samples(
     labels: bool,
     weights: &dyn Fn(usize) -> f64,
     ink: Color32,
-) {
+) -> Vec<Rect> {
     let font = FontId::proportional(11.0);
     let mono = FontId::monospace(11.0);
     let color_of = |m: &SampleMark| colors.get(m.sample).copied().unwrap_or(Color32::GRAY);
@@ -199,56 +208,74 @@ pub fn draw_samples(
             Stroke::new(1.0, ink.gamma_multiply(0.8 * m.alpha)),
         );
     }
-    // Label groups: marks within a point or two of each other.
-    let mut order: Vec<&SampleMark> = marks.samples.iter().collect();
+    let mut obstacles: Vec<Rect> = marks.reserved.clone();
+    obstacles.extend(
+        marks
+            .samples
+            .iter()
+            .filter(|m| m.alpha > 0.3)
+            .map(|m| Rect::from_center_size(m.pos, Vec2::splat(2.0 * radius))),
+    );
+    if let Some(p) = marks.marker {
+        obstacles.push(Rect::from_center_size(p, Vec2::splat(14.0)));
+    }
+    // Weighted samples first (their labels carry the numbers), then left to right, top to bottom.
+    let mut order: Vec<&SampleMark> = marks
+        .samples
+        .iter()
+        .filter(|m| (labels || weights(m.sample) > 0.0) && m.alpha > 0.3)
+        .collect();
     order.sort_by(|a, b| {
-        a.pos
-            .x
-            .total_cmp(&b.pos.x)
+        let (wa, wb) = (weights(a.sample) > 0.0, weights(b.sample) > 0.0);
+        wb.cmp(&wa)
+            .then(a.pos.x.total_cmp(&b.pos.x))
             .then(a.pos.y.total_cmp(&b.pos.y))
     });
-    let mut placed: Vec<(Pos2, usize)> = Vec::new();
-    for m in order {
-        let w = weights(m.sample);
-        if !(labels || w > 0.0) || m.alpha <= 0.3 {
-            continue;
-        }
-        let line = match placed.iter_mut().find(|(p, _)| p.distance(m.pos) < 2.0) {
-            Some((_, count)) => {
-                *count += 1;
-                *count - 1
-            }
-            None => {
-                placed.push((m.pos, 1));
-                0
-            }
-        };
-        let name = painter.layout_no_wrap(
-            names(m.pose),
-            font.clone(),
-            ink.gamma_multiply(0.9 * m.alpha),
-        );
-        let weight = (w > 0.0).then(|| {
-            painter.layout_no_wrap(
-                format!("{w:.2}"),
-                mono.clone(),
-                color_of(m).to_opaque().gamma_multiply(m.alpha),
+    let texts: Vec<_> = order
+        .iter()
+        .map(|m| {
+            let w = weights(m.sample);
+            let name = painter.layout_no_wrap(
+                names(m.pose),
+                font.clone(),
+                ink.gamma_multiply(0.9 * m.alpha),
+            );
+            let weight = (w > 0.0).then(|| {
+                painter.layout_no_wrap(
+                    format!("{w:.2}"),
+                    mono.clone(),
+                    color_of(m).to_opaque().gamma_multiply(m.alpha),
+                )
+            });
+            (name, weight)
+        })
+        .collect();
+    let sizes: Vec<Vec2> = texts
+        .iter()
+        .map(|(name, weight)| {
+            let w = weight.as_ref().map_or(Vec2::ZERO, |g| g.size());
+            Vec2::new(
+                name.size().x + if w.x > 0.0 { w.x + 4.0 } else { 0.0 },
+                name.size().y.max(w.y),
             )
-        });
-        let width = name.size().x + weight.as_ref().map_or(0.0, |g| g.size().x + 4.0);
-        // Right of the dot, or left of it where that would leave the canvas.
-        let y = m.pos.y - 8.0 + 12.0 * line as f32;
-        let x = if m.pos.x + 7.0 + width > painter.clip_rect().right() {
-            m.pos.x - 7.0 - width
-        } else {
-            m.pos.x + 7.0
+        })
+        .collect();
+    let anchors: Vec<Pos2> = order.iter().map(|m| m.pos).collect();
+    let bounds = painter.clip_rect().shrink(2.0);
+    let placed = place_labels(&anchors, &sizes, bounds, &obstacles, 1.0);
+    let mut drawn = Vec::new();
+    for ((name, weight), at) in texts.into_iter().zip(placed) {
+        let Some(r) = at else {
+            continue;
         };
         let name_width = name.size().x;
-        painter.galley(Pos2::new(x, y), name, ink);
+        painter.galley(r.min, name, ink);
         if let Some(g) = weight {
-            painter.galley(Pos2::new(x + name_width + 4.0, y), g, ink);
+            painter.galley(Pos2::new(r.min.x + name_width + 4.0, r.min.y), g, ink);
         }
+        drawn.push(r);
     }
+    drawn
 }
 
 /// Draws the current pose's marker: a ring with a cross, hollow and orange when outside the hull.

@@ -229,7 +229,7 @@ impl Curves {
         path: CurvePath,
         shape_names: &[String],
         show: [bool; 2],
-        height: f32,
+        (min_height, max_height): (f32, f32),
     ) {
         let x_label = match path {
             CurvePath::FromRest => "from the rest pose (0) to the current pose (1)",
@@ -251,19 +251,27 @@ impl Curves {
                 }
             });
         }
-        ui.weak(format!(
-            "solid: simplicial{}{}",
-            if show[0] {
-                " · dashed: Gaussian RBF (ε = 1)"
-            } else {
-                ""
-            },
-            if show[1] {
-                " · dotted: thin-plate RBF"
-            } else {
-                ""
-            }
-        ));
+        // One short line, so the plot keeps its height in a narrow panel.
+        ui.label(
+            egui::RichText::new(format!(
+                "solid: simplicial{}{}",
+                if show[0] { " · dashed: Gaussian" } else { "" },
+                if show[1] {
+                    " · dotted: thin-plate"
+                } else {
+                    ""
+                }
+            ))
+            .weak()
+            .small(),
+        )
+        .on_hover_text(
+            "Gaussian RBF: exp(-(εr)²) with a constant term, ε = 1 (normalised units); \
+             thin-plate RBF: r² log r with an affine term (Lewis et al. 2000)",
+        );
+        // What is left of the panel, so the plot fits without a hidden scroll (a little room is kept
+        // for the plot's frame and the panel's margin).
+        let height = (ui.available_height() - 8.0).clamp(min_height, max_height.max(min_height));
         Plot::new("pose space weight curves")
             .height(height)
             .allow_scroll(false)

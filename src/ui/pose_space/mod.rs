@@ -21,6 +21,7 @@
 mod canvas;
 mod colors;
 mod curves;
+pub mod labels;
 mod model;
 mod modes;
 mod plane;
@@ -31,6 +32,7 @@ mod status;
 mod strip;
 mod three_d;
 mod toolbar;
+pub mod words;
 mod worker;
 
 pub use curves::{CurvePath, HISTORY_LEN, History};
@@ -57,8 +59,16 @@ pub const MAX_CANVAS: f32 = 440.0;
 /// Height of the 1-D strip (points).
 const STRIP_HEIGHT: f32 = 72.0;
 
-/// Height of the weight-curve plot (points).
-pub const CURVES_HEIGHT: f32 = 170.0;
+/// Largest height of the weight-curve plot (points); it takes what the panel has left, down to
+/// [`CURVES_MIN_HEIGHT`], so it fits without a hidden scroll.
+pub const CURVES_HEIGHT: f32 = 260.0;
+
+/// Smallest height of the weight-curve plot (points): below it the panel scrolls.
+pub const CURVES_MIN_HEIGHT: f32 = 90.0;
+
+/// Height the canvas leaves below itself for the status line, the coverage panel and the weight
+/// curves (points), so the whole panel fits a usual window without scrolling.
+pub const BELOW_CANVAS: f32 = 460.0;
 
 /// Sample labels are drawn for at most this many samples (beyond, on hover only).
 const MAX_LABELS: usize = 40;
@@ -126,6 +136,7 @@ pub struct PoseSpaceView {
     curves: Curves,
     history: History,
     marks: Marks,
+    canvas: Option<egui::Rect>,
     locator: Locator,
 }
 
@@ -147,6 +158,7 @@ impl Default for PoseSpaceView {
             curves: Curves::default(),
             history: History::default(),
             marks: Marks::default(),
+            canvas: None,
             locator: Locator::default(),
         }
     }
@@ -175,6 +187,21 @@ impl PoseSpaceView {
             .iter()
             .find(|m| m.pose == pose)
             .map(|m| m.pos)
+    }
+
+    /// Where the last frame drew the sample labels (screen points), for tests and tooling.
+    pub fn label_rects(&self) -> &[egui::Rect] {
+        &self.marks.labels
+    }
+
+    /// The axis ticks and names the last frame drew, which labels keep off (screen points).
+    pub fn reserved_rects(&self) -> &[egui::Rect] {
+        &self.marks.reserved
+    }
+
+    /// The canvas the last frame drew (screen points).
+    pub fn canvas_rect(&self) -> Option<egui::Rect> {
+        self.canvas
     }
 
     /// Whether a slice is being computed for the current pose (the one shown is older).
@@ -339,6 +366,6 @@ pub fn weight_curves_ui(
         view.curve_path,
         input.shape_names,
         [view.show_gaussian, view.show_thin_plate],
-        CURVES_HEIGHT,
+        (CURVES_MIN_HEIGHT, CURVES_HEIGHT),
     );
 }

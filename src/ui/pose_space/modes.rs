@@ -6,14 +6,17 @@ use super::plane::{self, DEFAULT_WINDOW, PlaneFrame, format_value};
 use super::scene::Scene;
 use super::status::hover_ui;
 use super::three_d::{self, Orbit, Scene3};
-use super::{MAX_CANVAS, PoseSpaceAction, PoseSpaceView, STRIP_HEIGHT, ViewMode};
+use super::{BELOW_CANVAS, MAX_CANVAS, PoseSpaceAction, PoseSpaceView, STRIP_HEIGHT, ViewMode};
 use super::{projection_layer, slice_layer, strip};
 use egui::{Role, Sense, Ui, Vec2, WidgetInfo};
 
-/// Allocates the canvas: a square as wide as the panel allows, up to [`MAX_CANVAS`].
+/// Allocates the canvas: a square as wide as the panel allows, up to [`MAX_CANVAS`], and short
+/// enough to leave [`BELOW_CANVAS`] for the panels under it (never below 160 points).
 fn canvas_ui(ui: &mut Ui, height: Option<f32>) -> (egui::Response, egui::Painter) {
     let width = ui.available_width().max(120.0);
-    let side = width.min(MAX_CANVAS);
+    let side = width
+        .min(MAX_CANVAS)
+        .min((ui.available_height() - BELOW_CANVAS).max(160.0));
     let size = Vec2::new(
         if height.is_some() { width } else { side },
         height.unwrap_or(side),
@@ -60,7 +63,7 @@ pub(super) fn plane_ui(
         projection_layer::paint(&painter, &frame, model, axes, scene.active(), scene.ink);
     }
     let ranges = scene.ranges();
-    plane::draw_axes(&painter, &frame, axes, &ranges, scene.ink);
+    let ticks = plane::draw_axes(&painter, &frame, axes, &ranges, scene.ink);
     // Samples: on a slice, faded by their distance from the plane.
     let samples = (0..model.space.num_samples())
         .map(|i| {
@@ -83,9 +86,11 @@ pub(super) fn plane_ui(
         })
         .collect();
     let marker = frame.screen_pos([scene.u[axes[0]], scene.u[axes[1]]]);
-    let marks = Marks {
+    let mut marks = Marks {
         samples,
         marker: Some(marker),
+        reserved: ticks,
+        labels: Vec::new(),
     };
     if scene.outside()
         && let Some(e) = scene.evaluation
@@ -99,7 +104,7 @@ pub(super) fn plane_ui(
             e.weights.entries(),
         );
     }
-    scene.samples_drawn(&marks, &painter);
+    scene.samples_drawn(&mut marks, &painter);
     draw_marker(&painter, marker, scene.outside(), scene.ink);
     let interaction = PlaneInteraction {
         response: &response,
@@ -111,6 +116,7 @@ pub(super) fn plane_ui(
     };
     let action = interaction.handle(ui, &mut view.drag, &mut view.window, DEFAULT_WINDOW, values);
     hover_ui(&response, scene, &marks, Some((&frame, axes, slicing)));
+    view.canvas = Some(response.rect);
     view.marks = marks;
     action
 }
@@ -132,23 +138,24 @@ pub(super) fn strip_ui(
     let ranges = scene.ranges();
     let (lo, hi) = ranges.first().copied().unwrap_or((0.0, 1.0));
     let font = egui::FontId::proportional(11.0);
+    let mut reserved = Vec::new();
     for (t, v) in [(0.0, lo), (1.0, hi)] {
         let p = frame.screen_pos([t, 0.0]);
-        painter.text(
+        reserved.push(painter.text(
             p,
             egui::Align2::CENTER_BOTTOM,
             format_value(v),
             font.clone(),
             scene.ink.gamma_multiply(0.5),
-        );
+        ));
     }
-    painter.text(
+    reserved.push(painter.text(
         response.rect.left_top() + Vec2::new(4.0, 2.0),
         egui::Align2::LEFT_TOP,
         format!("x: {}", scene.dof_name(0)),
         font,
         scene.ink.gamma_multiply(0.7),
-    );
+    ));
     let samples = (0..model.space.num_samples())
         .map(|i| SampleMark {
             sample: i,
@@ -158,11 +165,13 @@ pub(super) fn strip_ui(
         })
         .collect();
     let marker = frame.screen_pos([scene.u[0], 0.5]);
-    let marks = Marks {
+    let mut marks = Marks {
         samples,
         marker: Some(marker),
+        reserved,
+        labels: Vec::new(),
     };
-    scene.samples_drawn(&marks, &painter);
+    scene.samples_drawn(&mut marks, &painter);
     draw_marker(&painter, marker, scene.outside(), scene.ink);
     let interaction = PlaneInteraction {
         response: &response,
@@ -176,6 +185,7 @@ pub(super) fn strip_ui(
     let action = interaction.handle(ui, &mut view.drag, &mut window, DEFAULT_WINDOW, values);
     view.window[0] = window[0];
     hover_ui(&response, scene, &marks, None);
+    view.canvas = Some(response.rect);
     view.marks = marks;
     action
 }
@@ -199,14 +209,14 @@ pub(super) fn three_d_ui(
         names: axes.map(|a| scene.dof_name(a)),
         ink: scene.ink,
     };
-    let marks = three_d::paint(
+    let mut marks = three_d::paint(
         &painter,
         response.rect,
         view.orbit,
         &mut view.hull3,
         &scene3,
     );
-    scene.samples_drawn(&marks, &painter);
+    scene.samples_drawn(&mut marks, &painter);
     if let Some(m) = marks.marker {
         draw_marker(&painter, m, scene.outside(), scene.ink);
     }
@@ -221,6 +231,7 @@ pub(super) fn three_d_ui(
         view.orbit = Orbit::default();
     }
     hover_ui(&response, scene, &marks, None);
+    view.canvas = Some(response.rect);
     view.marks = marks;
     action
 }

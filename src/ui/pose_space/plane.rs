@@ -5,7 +5,7 @@ use egui::{Align2, Color32, FontId, Pos2, Rect, Stroke, Vec2, pos2};
 
 /// The default window: the normalisation box (the DOFs' ranges) with a margin, wider on the left and
 /// at the bottom for the values.
-pub const DEFAULT_WINDOW: [(f64, f64); 2] = [(-0.1, 1.05), (-0.07, 1.05)];
+pub const DEFAULT_WINDOW: [(f64, f64); 2] = [(-0.17, 1.05), (-0.09, 1.05)];
 
 /// Maps normalised coordinates `[x, y]` (along the two axes) to the canvas and back.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,14 +80,15 @@ pub fn format_value(v: f64) -> String {
 
 /// Draws the normalisation box (each DOF's range) with its end and middle values beside it (within the
 /// canvas when zoomed). `ranges` are the space's normalisation ranges; the axes' names are in the
-/// toolbar.
+/// toolbar. Returns the ticks' text rectangles, which the sample labels keep off.
 pub fn draw_axes(
     painter: &egui::Painter,
     frame: &PlaneFrame,
     axes: [usize; 2],
     ranges: &[(f64, f64)],
     ink: Color32,
-) {
+) -> Vec<Rect> {
+    let mut ticks = Vec::new();
     let faint = ink.gamma_multiply(0.45);
     let box_rect = frame.screen_rect([(0.0, 1.0), (0.0, 1.0)]);
     painter.rect_stroke(
@@ -101,32 +102,34 @@ pub fn draw_axes(
     let clip = frame.rect.shrink(2.0);
     let (x_lo, x_hi) = range(axes[0]);
     let (y_lo, y_hi) = range(axes[1]);
-    let below = (box_rect.bottom() + 2.0).min(clip.bottom() - 12.0);
-    let left = (box_rect.left() - 3.0).max(clip.left() + 30.0);
+    // Clear of the dots of samples on the box's edges (radius 5).
+    let below = (box_rect.bottom() + 6.0).min(clip.bottom() - 12.0);
+    let left = (box_rect.left() - 7.0).max(clip.left() + 30.0);
     for (t, v) in [(0.0, x_lo), (0.5, (x_lo + x_hi) / 2.0), (1.0, x_hi)] {
         let p = frame.screen_pos([t, 0.0]);
         if clip.x_range().contains(p.x) {
-            painter.text(
+            ticks.push(painter.text(
                 pos2(p.x, below),
                 Align2::CENTER_TOP,
                 format_value(v),
                 font.clone(),
                 faint,
-            );
+            ));
         }
     }
     for (t, v) in [(0.0, y_lo), (0.5, (y_lo + y_hi) / 2.0), (1.0, y_hi)] {
         let p = frame.screen_pos([0.0, t]);
         if clip.y_range().contains(p.y) {
-            painter.text(
+            ticks.push(painter.text(
                 pos2(left, p.y),
                 Align2::RIGHT_CENTER,
                 format_value(v),
                 font.clone(),
                 faint,
-            );
+            ));
         }
     }
+    ticks
 }
 
 #[cfg(test)]

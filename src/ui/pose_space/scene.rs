@@ -58,9 +58,10 @@ impl Scene<'_> {
         self.model.space.ranges()
     }
 
-    pub(super) fn samples_drawn(&self, marks: &Marks, painter: &egui::Painter) {
+    /// Draws the samples and their labels, recording where the labels went in `marks`.
+    pub(super) fn samples_drawn(&self, marks: &mut Marks, painter: &egui::Painter) {
         let labels = self.model.space.num_samples() <= MAX_LABELS;
-        draw_samples(
+        marks.labels = draw_samples(
             painter,
             marks,
             &self.model.vertex_colors,

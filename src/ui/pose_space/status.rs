@@ -55,7 +55,11 @@ pub(super) fn hover_ui(
             .model
             .space
             .evaluate_normalized(&u, &mut Locator::default());
-        ui.label(location_text(scene, e.location));
+        let text = location_text(scene, e.location);
+        if text.contains("(centre)") {
+            ui.weak(super::words::CENTRE);
+        }
+        ui.label(text);
         for &(sample, w) in e.weights.entries() {
             let pose = scene
                 .model
@@ -66,6 +70,18 @@ pub(super) fn hover_ui(
             ui.label(format!("{:.3}  {}", w, scene.pose_name(pose)));
         }
     });
+}
+
+/// The hover explanation of a location text: the words it uses ("simplex", "(centre)", the hull).
+fn location_hover(text: &str) -> String {
+    let mut parts = vec![super::words::HULL];
+    if text.contains("simplex") {
+        parts.push(super::words::SIMPLEX);
+    }
+    if text.contains("(centre)") {
+        parts.push(super::words::CENTRE);
+    }
+    parts.join("\n\n")
 }
 
 /// Says where a pose landed, naming the simplex's poses.
@@ -104,7 +120,9 @@ fn location_text(scene: &Scene<'_>, location: Location) -> String {
 /// The line under the canvas: where the current pose is, what the slice holds, how long it took.
 pub(super) fn status_ui(ui: &mut Ui, view: &PoseSpaceView, scene: &Scene<'_>) {
     if let Some(location) = scene.location() {
-        ui.label(location_text(scene, location));
+        let text = location_text(scene, location);
+        let hover = location_hover(&text);
+        ui.label(text).on_hover_text(hover);
     }
     let d = scene.model.space.dim();
     let projecting = d == 2 || (d > 2 && view.mode != ViewMode::Slice);

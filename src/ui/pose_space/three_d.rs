@@ -148,17 +148,18 @@ pub(crate) fn paint(
             }
         }
     }
+    let mut reserved = Vec::new();
     for (k, name) in scene.names.iter().enumerate() {
         let mut end = [0.0; 3];
         end[k] = 1.08;
         let (p, _) = camera.project(end);
-        painter.text(
+        reserved.push(painter.text(
             p,
             Align2::CENTER_CENTER,
             *name,
             FontId::proportional(11.0),
             ink.gamma_multiply(0.7),
-        );
+        ));
     }
     // Hull faces, back to front.
     hull.update(model, axes);
@@ -212,7 +213,12 @@ pub(crate) fn paint(
         })
         .collect();
     let marker = Some(at(scene.u).0);
-    Marks { samples, marker }
+    Marks {
+        samples,
+        marker,
+        reserved,
+        labels: Vec::new(),
+    }
 }
 
 #[cfg(test)]
