@@ -9,10 +9,17 @@
 //! the callback stores the time from the frame's start to then, and [`FrameTiming::last_ms`] reads the
 //! latest completed result. The figure includes any queueing behind earlier work, which is what the
 //! rigger waits for.
+//!
+//! wgpu runs such callbacks only when the device is maintained (a submit or a poll). Left to the UI's
+//! own submits, a frame would be timed up to one UI frame late (seconds on a loaded software
+//! rasteriser). [`FrameTiming::with_poller`] adds a thread that, only while tracked work is in flight,
+//! polls the device without waiting (`PollType::Poll`) every millisecond, so the figure is the GPU's
+//! to within about a millisecond; the thread sleeps otherwise and ends with the timing.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
-use std::time::Instant;
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
 /// Frames whose completion is still awaited before a new one is no longer tracked (so a stalled GPU
 /// cannot pile up callbacks).
@@ -24,18 +31,42 @@ struct Shared {
     last_ms: Mutex<Option<f64>>,
     completed: AtomicUsize,
     in_flight: AtomicUsize,
+    stop: AtomicBool,
 }
 
 /// Non-blocking timing of submitted GPU work (see the module documentation).
-#[derive(Clone, Debug, Default)]
+#[derive(Debug, Default)]
 pub struct FrameTiming {
     shared: Arc<Shared>,
+    poller: Option<JoinHandle<()>>,
 }
 
 impl FrameTiming {
-    /// A timing with no frame measured yet.
+    /// A timing with no frame measured yet, whose callbacks run when someone maintains the device.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A timing with its own polling thread for `device` (see the module documentation). Falls back
+    /// to [`FrameTiming::new`]'s behaviour if the thread cannot be started.
+    pub fn with_poller(device: wgpu::Device) -> Self {
+        let shared = Arc::new(Shared::default());
+        let watched = Arc::clone(&shared);
+        let poller = std::thread::Builder::new()
+            .name("posespace gpu timing".into())
+            .spawn(move || {
+                while !watched.stop.load(Ordering::Acquire) {
+                    if watched.in_flight.load(Ordering::Acquire) > 0 {
+                        // Never waits: only runs the callbacks of work the GPU has finished.
+                        let _ = device.poll(wgpu::PollType::Poll);
+                        std::thread::sleep(Duration::from_millis(1));
+                    } else {
+                        std::thread::park_timeout(Duration::from_millis(100));
+                    }
+                }
+            })
+            .ok();
+        Self { shared, poller }
     }
 
     /// Records that everything submitted to `queue` so far belongs to a frame that started at
@@ -47,6 +78,9 @@ impl FrameTiming {
             return false;
         }
         shared.in_flight.fetch_add(1, Ordering::AcqRel);
+        if let Some(poller) = &self.poller {
+            poller.thread().unpark();
+        }
         let sink = Arc::clone(shared);
         queue.on_submitted_work_done(move || {
             let ms = started.elapsed().as_secs_f64() * 1e3;
@@ -78,5 +112,16 @@ impl FrameTiming {
     /// How many tracked frames are submitted and not yet finished.
     pub fn in_flight(&self) -> usize {
         self.shared.in_flight.load(Ordering::Acquire)
+    }
+}
+
+impl Drop for FrameTiming {
+    /// Stops the polling thread (it notices within a millisecond, or at once when parked).
+    fn drop(&mut self) {
+        self.shared.stop.store(true, Ordering::Release);
+        if let Some(poller) = self.poller.take() {
+            poller.thread().unpark();
+            let _ = poller.join();
+        }
     }
 }

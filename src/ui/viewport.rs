@@ -113,7 +113,7 @@ impl Viewport {
                             render_state: rs.clone(),
                             renderer,
                             texture: None,
-                            timing: FrameTiming::new(),
+                            timing: FrameTiming::with_poller(rs.device.clone()),
                         });
                         Backend::Gpu(name)
                     }

@@ -120,8 +120,18 @@ fn the_viewport_frame_never_waits_for_the_gpu() {
         Some(0),
         "the frame waited for the GPU"
     );
-    // The timing only reads completed work: once the GPU is done (the test may wait; the
-    // editor never does) and a frame runs, it shows a real figure.
+    // The timing only reads completed work, and its own thread collects it without any further
+    // frame or wait: the figure arrives by itself.
+    let started = std::time::Instant::now();
+    while h.state().viewport.timed_frames() == Some(0)
+        && started.elapsed() < std::time::Duration::from_secs(30)
+    {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    assert!(
+        h.state().viewport.timed_frames().unwrap() >= 1,
+        "no frame was timed without polling"
+    );
     device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
     h.step();
     let viewport = &h.state().viewport;
