@@ -3,12 +3,11 @@
 //! The editor's frame must not block on the GPU (a software rasteriser takes tens of milliseconds per
 //! draw, and a blocking wait stalls the whole UI for it). Timestamp queries would measure the GPU's own
 //! time, but they need `Features::TIMESTAMP_QUERY` on the device, and eframe opens its device with no
-//! optional features. So the time is taken from the submission instead: when a frame's work is
-//! submitted, [`FrameTiming::submitted`] asks the queue to call back once that work is done
-//! (`Queue::on_submitted_work_done`, which wgpu runs from a later submit or poll, never by blocking);
-//! the callback stores the time from the frame's start to then, and [`FrameTiming::last_ms`] reads the
-//! latest completed result. The figure includes any queueing behind earlier work, which is what the
-//! rigger waits for.
+//! optional features. So the time is taken from completion callbacks instead
+//! (`Queue::on_submitted_work_done`, which wgpu runs from a later submit or poll, never by blocking):
+//! [`FrameTiming::begin`], before the frame's first submit, notes when the GPU is free of the work
+//! queued before it, [`FrameTiming::submitted`], after its last, when the frame is done; the
+//! difference is stored, and [`FrameTiming::last_ms`] reads the latest completed result.
 //!
 //! wgpu runs such callbacks only when the device is maintained (a submit or a poll). Left to the UI's
 //! own submits, a frame would be timed up to one UI frame late (seconds on a loaded software
@@ -32,6 +31,13 @@ struct Shared {
     completed: AtomicUsize,
     in_flight: AtomicUsize,
     stop: AtomicBool,
+}
+
+/// A frame being timed, from [`FrameTiming::begin`] to [`FrameTiming::submitted`].
+#[derive(Debug)]
+pub struct FrameMark {
+    cpu_start: Instant,
+    gpu_free: Arc<Mutex<Option<Instant>>>,
 }
 
 /// Non-blocking timing of submitted GPU work (see the module documentation).
@@ -69,21 +75,42 @@ impl FrameTiming {
         Self { shared, poller }
     }
 
-    /// Records that everything submitted to `queue` so far belongs to a frame that started at
-    /// `started`; when the GPU has finished it, its duration becomes [`FrameTiming::last_ms`]. Returns
-    /// immediately. Returns `false` (and tracks nothing) while [`MAX_IN_FLIGHT`] frames are awaited.
-    pub fn submitted(&self, queue: &wgpu::Queue, started: Instant) -> bool {
+    /// Marks the start of a frame's GPU work, before its first submit: `started` is when its CPU
+    /// side began. A callback notes when the GPU has finished everything queued before it (egui's
+    /// earlier frames), which is when the GPU can start on this frame. Returns `None` (and tracks
+    /// nothing) while [`MAX_IN_FLIGHT`] frames are awaited. Never blocks.
+    pub fn begin(&self, queue: &wgpu::Queue, started: Instant) -> Option<FrameMark> {
         let shared = &self.shared;
         if shared.in_flight.load(Ordering::Acquire) >= MAX_IN_FLIGHT {
-            return false;
+            return None;
         }
         shared.in_flight.fetch_add(1, Ordering::AcqRel);
         if let Some(poller) = &self.poller {
             poller.thread().unpark();
         }
-        let sink = Arc::clone(shared);
+        let mark = FrameMark {
+            cpu_start: started,
+            gpu_free: Arc::new(Mutex::new(None)),
+        };
+        let free = Arc::clone(&mark.gpu_free);
         queue.on_submitted_work_done(move || {
-            let ms = started.elapsed().as_secs_f64() * 1e3;
+            *free.lock().unwrap_or_else(PoisonError::into_inner) = Some(Instant::now());
+        });
+        Some(mark)
+    }
+
+    /// Marks the end of the frame begun with `mark`, after its last submit: when the GPU has finished
+    /// it, its time becomes [`FrameTiming::last_ms`]: from the later of its CPU start and the GPU
+    /// being free of earlier work, to the GPU finishing it. So the figure is this frame's upload and
+    /// draw, not the queueing behind egui's own rendering. Never blocks.
+    pub fn submitted(&self, queue: &wgpu::Queue, mark: FrameMark) {
+        let sink = Arc::clone(&self.shared);
+        queue.on_submitted_work_done(move || {
+            let done = Instant::now();
+            // Callbacks run in submission order: the begin callback has run by now.
+            let free = *mark.gpu_free.lock().unwrap_or_else(PoisonError::into_inner);
+            let start = free.map_or(mark.cpu_start, |f| f.max(mark.cpu_start));
+            let ms = done.saturating_duration_since(start).as_secs_f64() * 1e3;
             *sink.last_ms.lock().unwrap_or_else(PoisonError::into_inner) = Some(ms);
             sink.completed.fetch_add(1, Ordering::AcqRel);
             // Saturating: the callback of a frame counted before cannot underflow the count.
@@ -91,7 +118,6 @@ impl FrameTiming {
                 .in_flight
                 .fetch_update(Ordering::AcqRel, Ordering::Acquire, |n| n.checked_sub(1));
         });
-        true
     }
 
     /// The duration of the latest frame the GPU has finished, in milliseconds (from its start on the

@@ -37,7 +37,7 @@ mod view;
 pub use camera::Camera;
 pub use context::{GpuContext, describe_adapter};
 pub use error::GpuError;
-pub use frame_timing::{FrameTiming, MAX_IN_FLIGHT};
+pub use frame_timing::{FrameMark, FrameTiming, MAX_IN_FLIGHT};
 pub use options::{DeformPath, RendererOptions};
 pub use png::{render_image, render_png};
 pub use renderer::{Renderer, SceneStats};

@@ -277,14 +277,20 @@ impl Viewport {
             p == pose && *c == self.camera && *v == self.view && *s == size
         });
         if !unchanged {
-            let started = Instant::now();
-            if gpu.renderer.size() != size {
-                gpu.renderer.resize(size[0], size[1])?;
+            // Timed by completion callbacks, read at a later frame: never waited for here.
+            let mark = gpu.timing.begin(gpu.renderer.queue(), Instant::now());
+            let renderer = &mut gpu.renderer;
+            let drawn = (|| {
+                if renderer.size() != size {
+                    renderer.resize(size[0], size[1])?;
+                }
+                renderer.set_pose(pose)?;
+                renderer.render(&self.camera, &self.view)
+            })();
+            if let Some(mark) = mark {
+                gpu.timing.submitted(gpu.renderer.queue(), mark);
             }
-            gpu.renderer.set_pose(pose)?;
-            gpu.renderer.render(&self.camera, &self.view)?;
-            // Timed by a completion callback, read at a later frame: never waited for here.
-            gpu.timing.submitted(gpu.renderer.queue(), started);
+            drawn?;
             self.drawn = Some((pose.clone(), self.camera, self.view, size));
         }
         if let Some(ms) = gpu.timing.last_ms() {

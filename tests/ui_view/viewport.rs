@@ -135,6 +135,11 @@ fn the_viewport_frame_never_waits_for_the_gpu() {
     device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
     h.step();
     let viewport = &h.state().viewport;
+    eprintln!(
+        "draw time of the latest finished frame: {:.1} ms ({} frames timed)",
+        viewport.gpu_ms,
+        viewport.timed_frames().unwrap_or(0)
+    );
     assert!(viewport.timed_frames().unwrap() >= 1);
     assert!(
         viewport.gpu_ms > 0.0 && viewport.gpu_ms.is_finite(),
