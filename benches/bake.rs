@@ -113,6 +113,7 @@ fn region(r: usize, extrapolation: ExtrapolationSetting) -> Region {
 fn project(extrapolation: ExtrapolationSetting) -> Project {
     Project {
         mesh: "synthetic.glb".into(),
+        sculpted: Default::default(),
         regions: (0..REGIONS).map(|r| region(r, extrapolation)).collect(),
     }
 }

@@ -66,6 +66,7 @@ fn big_project(dir: &std::path::Path) -> PathBuf {
     save_project(
         &Project {
             mesh: "sheet.glb".into(),
+            sculpted: Default::default(),
             regions: vec![region],
         },
         &path,

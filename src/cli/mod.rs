@@ -6,7 +6,9 @@ pub mod export;
 pub mod inspect;
 pub mod mirror;
 pub mod output;
+pub mod posed;
 pub mod render;
+pub mod sculpt;
 pub mod weights;
 
 use clap::{Parser, Subcommand};
@@ -55,6 +57,10 @@ pub enum Command {
     Mirror(mirror::MirrorArgs),
     /// Render a project at a pose to a PNG, without a window.
     Render(render::RenderArgs),
+    /// Write the mesh deformed at a pose (skinning and correctives) as OBJ or glb, for sculpting.
+    Posed(posed::PosedArgs),
+    /// Turn a sculpt of the posed mesh into the pose's corrective, saved with the project.
+    Sculpt(sculpt::SculptArgs),
 }
 
 /// An error to report on stderr, with the exit status it maps to.
@@ -156,6 +162,8 @@ pub fn main() -> ExitCode {
         Some(Command::Bake(args)) => bake::run(args, &mut Output::stdout()),
         Some(Command::Mirror(args)) => mirror::run(args),
         Some(Command::Render(args)) => render::run(args),
+        Some(Command::Posed(args)) => posed::run(args),
+        Some(Command::Sculpt(args)) => sculpt::run(args, &mut Output::stdout()),
         None => run_editor(&cli),
     };
     match result {

@@ -21,6 +21,7 @@ pub fn demo_project_path() -> PathBuf {
 pub fn generate_demo_project() -> Project {
     Project {
         mesh: "demo_arm.glb".into(),
+        sculpted: Default::default(),
         regions: vec![build_demo().region],
     }
 }

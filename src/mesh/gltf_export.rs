@@ -71,8 +71,15 @@ pub enum ExportError {
 
 /// Writes `asset` as a binary glTF file (see the module documentation for what is written).
 pub fn write_glb(asset: &MeshAsset) -> Result<Vec<u8>, ExportError> {
+    write_glb_with(asset, false)
+}
+
+/// Like [`write_glb`], with the morph targets' deltas stored as glTF sparse accessors when
+/// `sparse_targets` (only the vertices a target moves take space: what the project's sidecar of
+/// sculpted shapes uses). The importer reads either back to the same values.
+pub fn write_glb_with(asset: &MeshAsset, sparse_targets: bool) -> Result<Vec<u8>, ExportError> {
     let mut bin = BinWriter::default();
-    let (materials, meshes) = meshes::meshes(asset, &mut bin)?;
+    let (materials, meshes) = meshes::meshes(asset, &mut bin, sparse_targets)?;
     let skins = scene::skins(asset, &mut bin)?;
     let nodes = scene::nodes(asset)?;
     let roots = scene::roots(asset);

@@ -26,7 +26,9 @@ mod import_animation;
 mod import_mesh;
 mod import_scene;
 mod normals;
+pub mod obj;
 mod pose;
+mod posed;
 mod shapes;
 mod skeleton;
 mod topology;
@@ -38,10 +40,11 @@ pub use animation::{AnimatedProperty, Animation, AnimationChannel, ChannelValues
 pub use bounds::Aabb;
 pub use deform::{DeformedPart, DeformedScene, deform};
 pub use error::{ImportError, ImportErrorKind};
-pub use gltf_export::{ExportError, write_glb};
+pub use gltf_export::{ExportError, write_glb, write_glb_with};
 pub use gltf_import::{import_gltf, import_gltf_slice};
 pub use normals::area_weighted_normals;
 pub use pose::ScenePose;
+pub use posed::{mesh_vertex_ranges, posed_asset, posed_meshes};
 pub use shapes::ShapeInfo;
 pub use skeleton::{Node, Skin, world_from_local};
 pub use transform::Transform;
@@ -66,7 +69,7 @@ pub struct MeshAsset {
 }
 
 /// A mesh: primitives that share one set of morph targets (shapes).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
     /// The mesh's name in the file, or `mesh{i}` when it has none.
     pub name: String,
@@ -80,7 +83,7 @@ pub struct Mesh {
 }
 
 /// One triangle list with its vertex attributes.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Primitive {
     /// Vertex positions in the mesh's space.
     pub positions: Vec<Vec3>,

@@ -1,6 +1,7 @@
 //! Reading and writing project files: located errors on load, and saves that never lose work.
 
 use super::project::{MigrationError, Project, ProjectDocument, VERSION, migrate};
+use super::sidecar::{MAX_SIDECAR_BYTES, SculptedShapes, sidecar_name, sidecar_path};
 use super::validate::{Problem, validate};
 use crate::mesh::MeshAsset;
 use std::fmt;
@@ -64,6 +65,16 @@ pub enum ProjectError {
         path: PathBuf,
         /// The import error (it names the mesh file).
         source: Box<crate::mesh::ImportError>,
+    },
+    /// The project's sidecar of sculpted shapes could not be read or does not fit the mesh.
+    #[error("{path}: sculpted shapes {sidecar}: {message}")]
+    Sidecar {
+        /// The project file.
+        path: PathBuf,
+        /// The sidecar file.
+        sidecar: PathBuf,
+        /// What is wrong.
+        message: String,
     },
     /// The project could not be written.
     #[error("{path}: cannot save the project: {source}")]
@@ -142,6 +153,10 @@ fn parse_document(path: &Path, text: &str) -> Result<Project, ProjectError> {
     Ok(Project {
         mesh: document.mesh,
         regions: document.regions,
+        sculpted: SculptedShapes {
+            file: document.shapes,
+            meshes: Vec::new(),
+        },
     })
 }
 
@@ -179,8 +194,8 @@ pub fn load_project(path: &Path) -> Result<LoadedProject, ProjectError> {
         path: path.to_owned(),
         source,
     })?;
-    let project = parse_document(path, &text)?;
-    let asset = match crate::mesh::import_gltf(&mesh_path(path, &project)) {
+    let mut project = parse_document(path, &text)?;
+    let mut asset = match crate::mesh::import_gltf(&mesh_path(path, &project)) {
         Ok(asset) => asset,
         Err(e) => {
             // Problems of the project itself still come first; the mesh error then stands alone.
@@ -191,12 +206,40 @@ pub fn load_project(path: &Path) -> Result<LoadedProject, ProjectError> {
             });
         }
     };
+    load_sidecar(path, &mut project, &mut asset)?;
     check_against_mesh(path, &project, &asset)?;
     Ok(LoadedProject {
         path: path.to_owned(),
         project,
         asset,
     })
+}
+
+/// Reads the sidecar the project names (if any) into `project.sculpted` and merges its shapes into
+/// `asset`, so that every consumer sees them as shapes of the mesh.
+pub fn load_sidecar(
+    path: &Path,
+    project: &mut Project,
+    asset: &mut MeshAsset,
+) -> Result<(), ProjectError> {
+    let Some(file) = project.sculpted.file.clone() else {
+        return Ok(());
+    };
+    let sidecar = sidecar_path(path, &file);
+    let failed = |message: String| ProjectError::Sidecar {
+        path: path.to_owned(),
+        sidecar: sidecar.clone(),
+        message,
+    };
+    let bytes = crate::fileio::read_regular_file(&sidecar, MAX_SIDECAR_BYTES)
+        .map_err(|e| failed(e.to_string()))?;
+    let label = sidecar.display().to_string();
+    let shapes = crate::mesh::import_gltf_slice(&bytes, sidecar.parent(), &label)
+        .map_err(|e| failed(e.to_string()))?;
+    let sculpted = SculptedShapes::from_asset(file, shapes);
+    sculpted.merge_into(asset).map_err(failed)?;
+    project.sculpted = sculpted;
+    Ok(())
 }
 
 /// Checks a project against the mesh it drives.
@@ -211,7 +254,28 @@ pub fn check_against_mesh(
 /// Saves `project` to `path` without ever leaving a broken file: the text goes to a temporary file in
 /// the same folder, is flushed to disk, the previous file is kept as `NAME.bak`, and the temporary file
 /// is renamed over `NAME` (atomic on one file system).
+///
+/// A project with sculpted shapes first writes its sidecar (`NAME.shapes.glb`, atomically, keeping
+/// `NAME.shapes.glb.bak`), then the project file that names it.
 pub fn save_project(project: &Project, path: &Path) -> Result<(), ProjectError> {
+    let mut project = std::borrow::Cow::Borrowed(project);
+    if !project.sculpted.is_empty() {
+        let name = sidecar_name(path);
+        let bytes =
+            crate::mesh::write_glb_with(&project.sculpted.to_asset(), true).map_err(|e| {
+                ProjectError::Write {
+                    path: path.to_owned(),
+                    source: std::io::Error::other(format!("sculpted shapes: {e}")),
+                }
+            })?;
+        crate::fileio::write_atomically(&sidecar_path(path, &name), &bytes, true).map_err(
+            |source| ProjectError::Write {
+                path: sidecar_path(path, &name),
+                source,
+            },
+        )?;
+        project.to_mut().sculpted.file = Some(name);
+    }
     let text = project.to_json();
     let temporary = write_temporary(path, &text)?;
     replace_keeping_backup(&temporary, path)

@@ -11,6 +11,8 @@ pub mod mirror;
 pub mod posing;
 pub mod project;
 pub mod region;
+pub mod sculpt;
+pub mod sidecar;
 pub mod symmetry;
 pub mod validate;
 

@@ -3,8 +3,9 @@
 //! ```json
 //! {
 //!   "format": "posespace-project",
-//!   "version": 1,
+//!   "version": 2,
 //!   "mesh": "demo_arm.glb",
+//!   "shapes": "demo_arm.shapes.glb",
 //!   "regions": [ { "name": "arm", "dofs": [...], "poses": [...], "settings": {...} } ]
 //! }
 //! ```
@@ -12,15 +13,19 @@
 //! Keys are written in a fixed order and numbers in their shortest exact form, so a saved project diffs
 //! cleanly and loading then saving gives the same bytes. Every later version of posespace reads version
 //! 1 files: [`migrate`] lifts an older document to the current version before it is parsed.
+//!
+//! Version 2 adds the optional `"shapes"` key: the project's own sidecar of sculpted shapes
+//! ([`super::sidecar`]), written beside the project file and never into the user's source mesh.
 
 use super::region::Region;
+use super::sidecar::SculptedShapes;
 use serde::{Deserialize, Serialize};
 
 /// The value of the `"format"` key.
 pub const FORMAT: &str = "posespace-project";
 
 /// The file format version this build writes.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// A rig-region project: the mesh with the corrective shapes, and the regions driving them.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -29,6 +34,8 @@ pub struct Project {
     pub mesh: String,
     /// The body regions, each an independent pose space.
     pub regions: Vec<Region>,
+    /// The shapes sculpted in posespace, saved in the project's sidecar (empty for most projects).
+    pub sculpted: SculptedShapes,
 }
 
 /// The document as stored on disk (the project plus its format header).
@@ -38,6 +45,8 @@ pub(crate) struct ProjectDocument {
     pub format: String,
     pub version: u32,
     pub mesh: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shapes: Option<String>,
     pub regions: Vec<Region>,
 }
 
@@ -48,6 +57,7 @@ impl Project {
             format: FORMAT.to_owned(),
             version: VERSION,
             mesh: self.mesh.clone(),
+            shapes: self.sculpted.reference(),
             regions: self.regions.clone(),
         };
         // Serialising plain data to a String cannot fail.
@@ -156,8 +166,8 @@ pub enum MigrationError {
 
 /// Brings a parsed project document of any supported version to [`VERSION`].
 ///
-/// Version 1 is the first; when version 2 changes the format, its upgrade from 1 goes here, and version 1
-/// files keep loading.
+/// Version 1 is the first; version 2 adds the optional `"shapes"` key (a version 1 file has no sculpted
+/// shapes, so it reads unchanged), and version 1 files keep loading.
 pub fn migrate(mut document: serde_json::Value) -> Result<serde_json::Value, MigrationError> {
     let format = document
         .get("format")
@@ -182,7 +192,12 @@ pub fn migrate(mut document: serde_json::Value) -> Result<serde_json::Value, Mig
     if version > u64::from(VERSION) {
         return Err(MigrationError::TooNew(version));
     }
-    // Upgrades from older versions, one step at a time, go here: `if version == 1 { ...; version = 2 }`.
+    // Upgrades from older versions, one step at a time: 1 → 2 only adds the optional "shapes" key.
+    if version == 1 && document.get("shapes").is_some() {
+        return Err(MigrationError::BadVersion(
+            "1 with a \"shapes\" key (sculpted shapes need version 2)".into(),
+        ));
+    }
     if let Some(object) = document.as_object_mut() {
         object.insert("version".into(), serde_json::Value::from(VERSION));
     }

@@ -735,6 +735,7 @@ impl EditorApp {
                     remember_recent(self.config.as_deref(), &path);
                     let project = Project {
                         mesh: path.to_string_lossy().into_owned(),
+                        sculpted: Default::default(),
                         regions: Vec::new(),
                     };
                     self.set_document(Document::unsaved(project, asset, Some(path)));

@@ -63,14 +63,17 @@ mod tests {
     fn undo_then_redo_walks_back_and_forth() {
         let a = Project {
             mesh: "a.glb".into(),
+            sculpted: Default::default(),
             regions: Vec::new(),
         };
         let b = Project {
             mesh: "b.glb".into(),
+            sculpted: Default::default(),
             regions: Vec::new(),
         };
         let c = Project {
             mesh: "c.glb".into(),
+            sculpted: Default::default(),
             regions: Vec::new(),
         };
         let mut h = History::default();

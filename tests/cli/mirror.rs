@@ -96,6 +96,7 @@ fn mirror_adds_the_other_side_and_keeps_a_backup() {
     save_project(
         &Project {
             mesh: "rig.glb".into(),
+            sculpted: Default::default(),
             regions: vec![region],
         },
         &path,

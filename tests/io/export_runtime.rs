@@ -370,6 +370,7 @@ fn pose(name: &str, values: &[f64], shape: bool) -> Pose {
 fn project_of(dofs: Vec<Dof>, poses: Vec<Pose>, extrapolation: ExtrapolationSetting) -> Project {
     Project {
         mesh: "m.glb".into(),
+        sculpted: Default::default(),
         regions: vec![Region {
             name: "r".into(),
             dofs,

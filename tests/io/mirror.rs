@@ -115,6 +115,7 @@ fn signs_follow_the_joint_frames_and_the_motion_is_mirrored() {
             let asset = rig(correction);
             let mut project = Project {
                 mesh: "rig.glb".into(),
+                sculpted: Default::default(),
                 regions: vec![left_region(channels)],
             };
             let right =
@@ -179,6 +180,7 @@ fn mirroring_reports_what_it_cannot_do() {
     let asset = rig(Quat::IDENTITY);
     let project = Project {
         mesh: "rig.glb".into(),
+        sculpted: Default::default(),
         regions: vec![left_region([Channel::RotateZ, Channel::RotateY])],
     };
     assert_eq!(

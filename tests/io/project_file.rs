@@ -119,7 +119,7 @@ fn syntax_and_field_errors_are_located() {
         err.contains("regions[0].dofs[0]") && err.contains("jiont"),
         "{err}"
     );
-    let newer = DEMO_PROJECT_JSON.replacen("\"version\": 1", "\"version\": 7", 1);
+    let newer = DEMO_PROJECT_JSON.replacen("\"version\": 2", "\"version\": 7", 1);
     let err = parse(&newer).unwrap_err().to_string();
     assert!(err.contains("newer posespace"), "{err}");
     let other = DEMO_PROJECT_JSON.replacen("posespace-project", "blender-scene", 1);

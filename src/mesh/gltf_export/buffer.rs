@@ -110,6 +110,79 @@ impl BinWriter {
         self.accessor(view, items.len(), ComponentType::F32, type_, bounds)
     }
 
+    /// Like [`Self::floats`] for a morph target delta stored sparsely: an accessor without a buffer
+    /// view (all zeros) whose nonzero elements are substituted by a glTF `sparse` block (u32 indices,
+    /// then the values). An all-zero array substitutes its first element (with zero), as glTF readers
+    /// want every accessor to have data of some kind.
+    pub(super) fn sparse_floats<const N: usize>(
+        &mut self,
+        items: &[[f32; N]],
+        type_: Type,
+        bounds: bool,
+    ) -> Result<json::Index<json::Accessor>, ExportError> {
+        let mut nonzero: Vec<usize> = (0..items.len())
+            .filter(|&i| items[i].iter().any(|c| c.to_bits() != 0))
+            .collect();
+        if nonzero.is_empty() && !items.is_empty() {
+            nonzero.push(0);
+        }
+        let sparse = if nonzero.is_empty() {
+            None
+        } else {
+            let mut indices = Vec::with_capacity(4 * nonzero.len());
+            for &i in &nonzero {
+                let i = u32::try_from(i).map_err(|_| ExportError::TooLarge {
+                    what: "sparse index".into(),
+                })?;
+                indices.extend(i.to_le_bytes());
+            }
+            let values = nonzero
+                .iter()
+                .flat_map(|&i| items[i])
+                .flat_map(|f| f.to_le_bytes())
+                .collect();
+            let indices = self.view(indices, None)?;
+            let values = self.view(values, None)?;
+            Some(json::accessor::sparse::Sparse {
+                count: USize64(nonzero.len() as u64),
+                indices: json::accessor::sparse::Indices {
+                    buffer_view: indices,
+                    byte_offset: USize64(0),
+                    component_type: Checked::Valid(json::accessor::IndexComponentType(
+                        ComponentType::U32,
+                    )),
+                    extensions: None,
+                    extras: None,
+                },
+                values: json::accessor::sparse::Values {
+                    buffer_view: values,
+                    byte_offset: USize64(0),
+                    extensions: None,
+                    extras: None,
+                },
+                extensions: None,
+                extras: None,
+            })
+        };
+        let accessor = index(self.accessors.len(), "accessors")?;
+        let (min, max) = bounds.then(|| min_max(items)).unzip();
+        self.accessors.push(json::Accessor {
+            buffer_view: None,
+            byte_offset: None,
+            count: USize64(items.len() as u64),
+            component_type: Checked::Valid(GenericComponentType(ComponentType::F32)),
+            extensions: None,
+            extras: None,
+            type_: Checked::Valid(type_),
+            min,
+            max,
+            name: None,
+            normalized: false,
+            sparse,
+        });
+        Ok(accessor)
+    }
+
     /// A `JOINTS_0` accessor: four u16 per vertex.
     pub(super) fn joints(
         &mut self,

@@ -19,6 +19,7 @@ const WHITE: [f32; 4] = [1.0; 4];
 pub(super) fn meshes(
     asset: &MeshAsset,
     bin: &mut BinWriter,
+    sparse_targets: bool,
 ) -> Result<(Vec<json::Material>, Vec<json::Mesh>), ExportError> {
     let mut colours: Vec<[u32; 4]> = Vec::new();
     let mut materials = Vec::new();
@@ -36,6 +37,7 @@ pub(super) fn meshes(
                 material,
                 bin,
                 &place,
+                sparse_targets,
             )?);
         }
         out.push(json::Mesh {
@@ -128,6 +130,7 @@ fn write_primitive(
     material: Option<json::Index<json::Material>>,
     bin: &mut BinWriter,
     place: &str,
+    sparse_targets: bool,
 ) -> Result<json::mesh::Primitive, ExportError> {
     let n = primitive.positions.len();
     if n == 0 || primitive.indices.is_empty() {
@@ -172,6 +175,7 @@ fn write_primitive(
             n,
             bin,
             &format!("{place} target {t}"),
+            sparse_targets,
         )?);
     }
     Ok(json::mesh::Primitive {
@@ -190,13 +194,22 @@ fn write_target(
     n: usize,
     bin: &mut BinWriter,
     place: &str,
+    sparse: bool,
 ) -> Result<json::mesh::MorphTarget, ExportError> {
     let positions = vec3s(&target.position_deltas, n, &format!("{place} POSITION"))?;
-    let positions = bin.floats(&positions, Type::Vec3, Use::Vertex, true)?;
+    let positions = if sparse {
+        bin.sparse_floats(&positions, Type::Vec3, true)?
+    } else {
+        bin.floats(&positions, Type::Vec3, Use::Vertex, true)?
+    };
     let normals = match &target.normal_deltas {
         Some(deltas) => {
             let deltas = vec3s(deltas, n, &format!("{place} NORMAL"))?;
-            Some(bin.floats(&deltas, Type::Vec3, Use::Vertex, false)?)
+            Some(if sparse {
+                bin.sparse_floats(&deltas, Type::Vec3, false)?
+            } else {
+                bin.floats(&deltas, Type::Vec3, Use::Vertex, false)?
+            })
         }
         None => None,
     };
