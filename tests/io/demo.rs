@@ -491,3 +491,201 @@ fn the_demo_error_table_ranks_simplicial_against_lbs_and_rbf() {
     assert!(rms[1] < 0.7 * rms[0], "clamp {} vs LBS {}", rms[1], rms[0]);
     assert!(rms[2] < rms[0], "fade {} vs LBS {}", rms[2], rms[0]);
 }
+
+/// The figure of merit of the whole tool: starting from the rest and axis poses, take the coverage
+/// panel's "Sculpt next" suggestion, sculpt it with the reference deformer, import it; against adding
+/// as many random poses (seed `FIGURE_SEED + 1`), sculpted the same way. Errors over the same 200
+/// random poses (`FIGURE_SEED`). Run with `--nocapture` for the README's table.
+#[test]
+#[allow(clippy::print_stderr)]
+fn the_error_table_of_sculpting_suggested_against_random_poses() {
+    use posespace::interp::suggest_next_pose;
+    use posespace::mesh::{MeshAsset, deform};
+    use posespace::rig::sculpt::{SculptOptions, apply_sculpt, invert_sculpt};
+    use posespace::rig::{PoseDriver, Project, RegionSpace};
+
+    let demo = demo();
+    let mut bare = demo.asset.clone();
+    for mesh in &mut bare.meshes {
+        mesh.target_names.clear();
+        mesh.default_weights.clear();
+        for p in &mut mesh.primitives {
+            p.targets.clear();
+        }
+    }
+    let mut start = demo.region.clone();
+    start
+        .poses
+        .retain(|p| ["rest", "elbow_145", "abduct_90", "flex_90"].contains(&p.name.as_str()));
+    for pose in &mut start.poses {
+        pose.shape = None;
+    }
+    let evaluation = random_poses(&demo.region, 200, FIGURE_SEED);
+    let references: Vec<Vec<Vec3>> = evaluation
+        .iter()
+        .map(|v| demo.reference_positions(v))
+        .collect();
+    // Adds a pose at `values` (or sculpts an existing one) with the reference as the sculptor.
+    let sculpt = |project: &mut Project, asset: &mut MeshAsset, name: String, values: Vec<f64>| {
+        let region = &mut project.regions[0];
+        let pose = match region.poses.iter().position(|p| p.name == name) {
+            Some(p) => p,
+            None => {
+                region.poses.push(posespace::rig::Pose {
+                    name,
+                    values: values.clone(),
+                    shape: None,
+                    enabled: true,
+                });
+                region.poses.len() - 1
+            }
+        };
+        let target = demo.reference_positions(&values);
+        let outcome = invert_sculpt(
+            project,
+            asset,
+            (0, pose),
+            &target,
+            &SculptOptions::default(),
+        )
+        .unwrap();
+        apply_sculpt(project, asset, &outcome);
+        outcome.max_delta
+    };
+    let error = |project: &Project, asset: &MeshAsset| {
+        let mut driver = PoseDriver::new(project, asset).unwrap();
+        let stats: Vec<ErrorStats> = evaluation
+            .iter()
+            .zip(&references)
+            .map(|(values, reference)| {
+                let (pose, _) = driver.pose(project, asset, std::slice::from_ref(values));
+                let scene = deform(asset, &pose);
+                ErrorStats::of_distances(
+                    scene.parts[0]
+                        .positions
+                        .iter()
+                        .zip(reference)
+                        .map(|(a, b)| f64::from(a.distance(*b))),
+                )
+            })
+            .collect();
+        let (rms, _, worst) = summary(&stats);
+        (rms, worst)
+    };
+    let initial = || {
+        let mut project = Project {
+            mesh: "demo_arm.glb".into(),
+            regions: vec![start.clone()],
+            sculpted: Default::default(),
+        };
+        let mut asset = bare.clone();
+        for pose in start.poses.iter().filter(|p| p.name != "rest") {
+            sculpt(
+                &mut project,
+                &mut asset,
+                pose.name.clone(),
+                pose.values.clone(),
+            );
+        }
+        (project, asset)
+    };
+    let (mut suggested, mut suggested_asset) = initial();
+    let (mut random, mut random_asset) = initial();
+    let mut rows = vec![(
+        4,
+        error(&suggested, &suggested_asset),
+        error(&random, &random_asset),
+    )];
+    let extra = random_poses(&demo.region, 8, FIGURE_SEED + 1);
+    for k in 0..8 {
+        let space = RegionSpace::build(&suggested.regions[0], &[])
+            .unwrap()
+            .space;
+        let Some(next) = suggest_next_pose(&space, &[5.0, 5.0, 5.0]) else {
+            break;
+        };
+        let shown = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:.0}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let (a, b) = (shown(&next.pose), shown(&extra[k]));
+        let (pa, pb) = (next.pose.clone(), extra[k].clone());
+        let da = sculpt(
+            &mut suggested,
+            &mut suggested_asset,
+            format!("suggested_{k}"),
+            next.pose,
+        );
+        let db = sculpt(
+            &mut random,
+            &mut random_asset,
+            format!("random_{k}"),
+            extra[k].clone(),
+        );
+        eprintln!(
+            "added ({a}) max |δ| {:.1} mm; random ({b}) max |δ| {:.1} mm",
+            1000.0 * da,
+            1000.0 * db
+        );
+        // The loop is exact: at the pose just sculpted, the deformed mesh is the reference.
+        for (project, asset, values) in [
+            (&suggested, &suggested_asset, &pa),
+            (&random, &random_asset, &pb),
+        ] {
+            let mut driver = PoseDriver::new(project, asset).unwrap();
+            let (pose, _) = driver.pose(project, asset, std::slice::from_ref(values));
+            let scene = deform(asset, &pose);
+            let reference = demo.reference_positions(values);
+            let worst = scene.parts[0]
+                .positions
+                .iter()
+                .zip(&reference)
+                .map(|(a, b)| a.distance(*b))
+                .fold(0.0f32, f32::max);
+            assert!(worst < 1e-5, "at the sculpted pose {values:?}: {worst} m");
+        }
+        rows.push((
+            5 + k,
+            error(&suggested, &suggested_asset),
+            error(&random, &random_asset),
+        ));
+    }
+    eprintln!("200 random poses (seed {FIGURE_SEED}); start: rest, elbow_145, abduct_90, flex_90");
+    eprintln!("| poses | Sculpt next: RMS (mm) | worst (mm) | random: RMS (mm) | worst (mm) |");
+    eprintln!("|---|---|---|---|---|");
+    for (n, (s_rms, s_worst), (r_rms, r_worst)) in &rows {
+        eprintln!(
+            "| {n} | {:.2} | {:.2} | {:.2} | {:.2} |",
+            1000.0 * s_rms,
+            1000.0 * s_worst,
+            1000.0 * r_rms,
+            1000.0 * r_worst
+        );
+    }
+    assert!(rows.len() > 1, "no suggestion from the start poses");
+    let added = &rows[1..];
+    let n = added.len() as f64;
+    let s = added.iter().map(|row| row.1.0).sum::<f64>() / n;
+    let r = added.iter().map(|row| row.2.0).sum::<f64>() / n;
+    eprintln!(
+        "mean RMS with the added poses: Sculpt next {:.2} mm, random {:.2} mm",
+        1000.0 * s,
+        1000.0 * r
+    );
+    // Measured, and not what the issue hoped: on this demo the suggested poses are the DOF box's
+    // corners (coverage), whose correctives are the largest (up to 0.4 m in rest space with the elbow
+    // at 145°) and blend into the interior poses that the 200 test poses mostly are; random poses,
+    // mostly inside, lower the RMS. The README reports the table. What must hold either way: both loops
+    // stay exact at their samples (checked above), and the suggestions end with the box covered.
+    let space = RegionSpace::build(&suggested.regions[0], &[])
+        .unwrap()
+        .space;
+    assert!(
+        suggest_next_pose(&space, &[5.0, 5.0, 5.0]).is_none(),
+        "the suggestions stop only when the box is covered"
+    );
+    let random_space = RegionSpace::build(&random.regions[0], &[]).unwrap().space;
+    assert!(suggest_next_pose(&random_space, &[5.0, 5.0, 5.0]).is_some());
+}
