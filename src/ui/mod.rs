@@ -17,6 +17,7 @@ mod messages;
 mod modals;
 pub mod pose_space;
 mod regions;
+pub mod sculpt_pose;
 mod shortcuts;
 mod status;
 mod viewport;

@@ -1,0 +1,71 @@
+//! "Sculpt this pose…" in the editor (egui_kittest): the current slider values become a pose, and the
+//! mesh posed there is written as OBJ beside the project, in the mesh's vertex order.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use posespace::ui::sculpt_pose::sculpt_file;
+use posespace::ui::{EditorApp, EditorOptions};
+use std::time::{Duration, Instant};
+
+fn settle(harness: &mut Harness<'static, EditorApp>) {
+    let started = Instant::now();
+    loop {
+        harness.run_steps(2);
+        let state = harness.state();
+        if (!state.is_busy() && !state.pose_space.is_computing())
+            || started.elapsed() > Duration::from_secs(30)
+        {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    harness.run_steps(2);
+}
+
+#[test]
+fn sculpt_the_current_pose_adds_it_and_writes_the_posed_obj_beside_the_project() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("demo_arm.glb"),
+        posespace::demo::DEMO_MESH_GLB,
+    )
+    .unwrap();
+    let path = dir.path().join("arm.json");
+    std::fs::write(&path, posespace::demo::DEMO_PROJECT_JSON).unwrap();
+    let options = EditorOptions {
+        config_dir: Some(tempfile::tempdir().unwrap().keep()),
+        file: Some(path.clone()),
+        ..EditorOptions::default()
+    };
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1440.0, 880.0))
+        .build_eframe(|cc| EditorApp::new(cc, options));
+    settle(&mut harness);
+    assert_eq!(harness.state().doc.path.as_deref(), Some(path.as_path()));
+    let poses_before = harness.state().doc.project.regions[0].poses.len();
+    harness.state_mut().set_value(0, 0, 45.0);
+    harness.state_mut().set_value(0, 2, 30.0);
+    settle(&mut harness);
+    harness.get_by_label("Sculpt the current pose…").click();
+    settle(&mut harness);
+    let state = harness.state();
+    let region = &state.doc.project.regions[0];
+    assert_eq!(region.poses.len(), poses_before + 1, "a pose was added");
+    let pose = region.poses.last().unwrap();
+    assert_eq!(pose.values, [45.0, 0.0, 30.0]);
+    let obj = sculpt_file(&path, "arm", &pose.name);
+    let data = posespace::mesh::obj::read_obj(&obj).unwrap();
+    assert_eq!(data.positions.len(), 3410);
+    // The posed mesh: the arm moved from rest, in the mesh's own order.
+    let rest = &state.doc.asset.meshes[0].primitives[0].positions;
+    assert!(
+        data.positions
+            .iter()
+            .zip(rest)
+            .any(|(a, b)| a.distance(*b) > 0.05)
+    );
+    // The editor says where it went.
+    let shown = obj.display().to_string();
+    harness.get_by_label_contains(&shown);
+}
