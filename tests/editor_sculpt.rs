@@ -47,6 +47,8 @@ fn sculpt_the_current_pose_adds_it_and_writes_the_posed_obj_beside_the_project()
     harness.state_mut().set_value(0, 0, 45.0);
     harness.state_mut().set_value(0, 2, 30.0);
     settle(&mut harness);
+    harness.get_by_label("Edit").click();
+    harness.run_steps(2);
     harness.get_by_label("Sculpt the current pose…").click();
     settle(&mut harness);
     let state = harness.state();

@@ -85,6 +85,16 @@ pub fn menu_bar_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
                 super::regions::add_pose_at_current(app, &ctx);
                 ui.close();
             }
+            if ui
+                .button("Sculpt the current pose…")
+                .on_hover_text(
+                    "Add a pose at the current values and write it posed as OBJ to sculpt",
+                )
+                .clicked()
+            {
+                super::sculpt_pose::sculpt_current_pose(app, &ctx);
+                ui.close();
+            }
         });
         ui.menu_button("View", |ui| {
             ui.checkbox(&mut app.viewport.view.wireframe, "Wireframe");

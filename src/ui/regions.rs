@@ -165,31 +165,6 @@ fn poses_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
         {
             add_pose_at_current(app, &ctx);
         }
-        if ui
-            .button("Sculpt the current pose…")
-            .on_hover_text(
-                "Add a pose at the current slider values, then write it posed as OBJ to sculpt",
-            )
-            .clicked()
-        {
-            let before = app
-                .doc
-                .project
-                .regions
-                .get(r)
-                .map_or(0, |reg| reg.poses.len());
-            add_pose_at_current(app, &ctx);
-            if app
-                .doc
-                .project
-                .regions
-                .get(r)
-                .map_or(0, |reg| reg.poses.len())
-                > before
-            {
-                super::sculpt_pose::sculpt_this_pose(app, r, before);
-            }
-        }
     });
     let weights = app
         .evaluations

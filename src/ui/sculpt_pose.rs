@@ -73,3 +73,25 @@ pub fn sculpt_this_pose(app: &mut EditorApp, r: usize, p: usize) -> Option<PathB
         }
     }
 }
+
+/// "Sculpt the current pose…": adds a pose of the selected region at the current slider values, then
+/// [`sculpt_this_pose`] on it. Nothing is written when no pose could be added (one is already there).
+pub fn sculpt_current_pose(app: &mut EditorApp, ctx: &egui::Context) -> Option<PathBuf> {
+    let r = app.region;
+    let before = app
+        .doc
+        .project
+        .regions
+        .get(r)
+        .map_or(0, |reg| reg.poses.len());
+    super::regions::add_pose_at_current(app, ctx);
+    let after = app
+        .doc
+        .project
+        .regions
+        .get(r)
+        .map_or(0, |reg| reg.poses.len());
+    (after > before)
+        .then(|| sculpt_this_pose(app, r, before))
+        .flatten()
+}
