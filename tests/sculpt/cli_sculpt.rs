@@ -391,5 +391,56 @@ fn every_bad_sculpt_is_exit_2_with_the_place_and_the_project_unchanged() {
         ),
         &["demo_arm.json", "must be .obj"],
     );
+    // A FIFO is refused at once, never waited on.
+    let fifo = dir.path().join("fifo.obj");
+    if std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .is_ok_and(|st| st.success())
+    {
+        assert_input_error(
+            &posespace("sculpt", &[s(&project), "--pose", pose, "--mesh", s(&fifo)]),
+            &["fifo.obj", "a FIFO"],
+        );
+    }
+    assert_eq!(std::fs::read(&project).unwrap(), before);
+}
+
+#[test]
+fn a_glb_sculpt_works_like_an_obj_one() {
+    let (dir, project) = demo_on_disk();
+    let glb = dir.path().join("pose.glb");
+    export(&project, &["arm/elbow_flex=90"], &glb);
+    // Unchanged: the pose's shape is kept exactly, no vertex counts as sculpted.
+    let out = posespace(
+        "sculpt",
+        &[s(&project), "--pose", "arm/elbow_90", "--mesh", s(&glb)],
+    );
+    assert_success(&out);
+    let summary = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        summary.contains(": 0 of 3410 vertices sculpted"),
+        "{summary}"
+    );
+    let shipped = posespace::demo::demo_project().unwrap();
+    let loaded = posespace::rig::load_project(&project).unwrap();
+    let t = loaded.asset.find_shape("arm/elbow_90").unwrap().target;
+    assert_eq!(
+        loaded.asset.meshes[0].primitives[0].targets[t].position_deltas,
+        shipped.asset.meshes[0].primitives[0].targets[t].position_deltas
+    );
+    // A glb of another mesh is refused with its counts.
+    let other = dir.path().join("other.glb");
+    let tiny = tempfile::tempdir().unwrap();
+    let tiny_project = tiny_rig(tiny.path(), 1.0, true);
+    export(&tiny_project, &[], &other);
+    let before = std::fs::read(&project).unwrap();
+    assert_input_error(
+        &posespace(
+            "sculpt",
+            &[s(&project), "--pose", "arm/elbow_90", "--mesh", s(&other)],
+        ),
+        &["other.glb", "the sculpt has 4 vertices, the mesh has 3410"],
+    );
     assert_eq!(std::fs::read(&project).unwrap(), before);
 }
