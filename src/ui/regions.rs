@@ -229,6 +229,16 @@ fn poses_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
                         });
                         ui.close();
                     }
+                    if ui
+                        .button("Sculpt this pose…")
+                        .on_hover_text(
+                            "Write the mesh posed here as OBJ beside the project, to sculpt",
+                        )
+                        .clicked()
+                    {
+                        super::sculpt_pose::sculpt_this_pose(app, r, p);
+                        ui.close();
+                    }
                     if ui.button("Rename…").clicked() {
                         app.modal = Some(Modal::RenamePose(r, p, pose.name.clone()));
                         ui.close();
