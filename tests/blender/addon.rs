@@ -401,6 +401,7 @@ fn blender_agrees_on_swing_twist_and_a_zyx_euler_order() {
     let project = Project {
         mesh: repo().join("assets/demo_arm.glb").display().to_string(),
         regions: vec![shoulder, elbow],
+        sculpted: Default::default(),
     };
     let Some(outcome) = case("conventions", &project, None, "BLENDER", 77) else {
         return;

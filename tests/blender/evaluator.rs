@@ -48,6 +48,7 @@ fn project_of(dofs: Vec<Dof>, poses: Vec<Pose>, extrapolation: ExtrapolationSett
                 rest_pose: Some("rest".into()),
             },
         }],
+        sculpted: Default::default(),
     }
 }
 

@@ -7,6 +7,7 @@
 mod labels;
 mod pose_space;
 mod recovery;
+mod sculpt;
 mod session;
 mod slice;
 mod viewport;

@@ -1,6 +1,6 @@
 //! The files posespace reads and writes: glTF import (real models made by others, crafted and hostile
 //! files) and export, the project file, mirroring, exported setups read by an independent runtime,
-//! and the built-in demo character.
+//! the built-in demo character, and sculpting at a pose (posed export, inversion, the sidecar).
 // A failing unwrap is how a test fails; tests print the figures they measure.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::print_stderr)]
 
@@ -10,3 +10,4 @@ mod gltf_export;
 mod gltf_import;
 mod mirror;
 mod project_file;
+mod sculpt;

@@ -1,7 +1,7 @@
 //! `posespace posed`: the posed mesh as OBJ and glb, equal to the library's deformation.
 
-use crate::cli_support::{assert_input_error, assert_success, posespace};
-use crate::support::{POSE, demo, posed_positions};
+use super::cli_support::{assert_input_error, assert_success, posespace};
+use super::support::{POSE, demo, posed_positions};
 use posespace::mesh::obj::read_obj;
 use posespace::rig::sculpt::find_pose;
 

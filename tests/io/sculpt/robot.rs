@@ -1,7 +1,7 @@
 //! The sculpt round trip on a model made by others: RobotExpressive's right hand (skinned, several
 //! joints per vertex), bent at a finger joint.
 
-use crate::support::{max_distance, posed_positions, shared_model, size_of};
+use super::support::{max_distance, posed_positions, shared_model, size_of};
 use glam::Vec3;
 use posespace::mesh::{import_gltf, mesh_vertex_ranges};
 use posespace::rig::sculpt::{SculptOptions, apply_sculpt, invert_sculpt};

@@ -1,8 +1,8 @@
 //! `posespace sculpt` end to end: export, edit the OBJ, import; and every bad input refused with exit
 //! status 2, the file and the place, the project left unchanged.
 
-use crate::cli_support::{assert_input_error, assert_success, posespace};
-use crate::support::demo_on_disk;
+use super::cli_support::{assert_input_error, assert_success, posespace};
+use super::support::demo_on_disk;
 use glam::{Mat4, Vec3};
 use posespace::mesh::obj::read_obj;
 use posespace::mesh::{
@@ -81,8 +81,8 @@ fn a_new_user_exports_edits_imports_and_the_pose_shows_the_sculpt() {
     export(&project, &settings, &again);
     let want = read_obj(&obj).unwrap().positions;
     let got = read_obj(&again).unwrap().positions;
-    let size = crate::support::size_of(&want);
-    let error = crate::support::max_distance(&want, &got);
+    let size = super::support::size_of(&want);
+    let error = super::support::max_distance(&want, &got);
     assert!(error <= 1e-5 * size, "{error}");
     // Between poses the corrective blends into the neighbours: halfway, about half of the lift.
     let half = dir.path().join("half.obj");

@@ -3,7 +3,7 @@
 // A failing unwrap is how a test fails; tests print the figures they measure.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::print_stderr)]
 
-#[path = "../cli/cli_support.rs"]
+#[path = "../../cli/cli_support.rs"]
 mod cli_support;
 mod support;
 

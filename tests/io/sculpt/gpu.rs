@@ -1,7 +1,7 @@
 //! The sculpt round trip through the GPU deformer (lavapipe in CI): what the viewport draws at the
 //! pose is the sculpt.
 
-use crate::support::{
+use super::support::{
     POSE, demo, in_ci, max_distance, posed_positions, scene_pose, sculpt_field, size_of,
 };
 use posespace::gpu::{GpuContext, Renderer, RendererOptions};

@@ -1,7 +1,7 @@
 //! The project's own shapes: saved in a sidecar beside the project, loaded back bit for bit, merged
 //! into the mesh for every consumer; version 1 files still load.
 
-use crate::support::{POSE, demo_on_disk, posed_positions, sculpt_field};
+use super::support::{POSE, demo_on_disk, posed_positions, sculpt_field};
 use posespace::rig::sculpt::{SculptOptions, apply_sculpt, find_pose, invert_sculpt};
 use posespace::rig::sidecar::sidecar_name;
 use posespace::rig::{load_project, save_project};
@@ -62,8 +62,8 @@ fn sculpted_shapes_round_trip_through_the_sidecar_bit_for_bit() {
     assert!(dir.path().join("demo_arm.json.bak").is_file());
     // The posed mesh after loading equals the sculpt.
     let after = posed_positions(&again.project, &again.asset, at);
-    let size = crate::support::size_of(&posed);
-    assert!(crate::support::max_distance(&after, &sculpt) <= 1e-5 * size);
+    let size = super::support::size_of(&posed);
+    assert!(super::support::max_distance(&after, &sculpt) <= 1e-5 * size);
 }
 
 #[test]

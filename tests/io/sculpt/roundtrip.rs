@@ -1,6 +1,6 @@
 //! The sculpt round trip on the demo, and the demo's reference deformer as the sculptor.
 
-use crate::support::{
+use super::support::{
     POSE, demo, max_distance, posed_positions, scene_pose, sculpt_field, size_of,
 };
 use glam::Vec3;
