@@ -7,7 +7,7 @@ use super::csv::{CsvError, Table};
 use super::output::write_file_atomically;
 use super::weights::csv_field;
 use super::{CliError, Output};
-use crate::mesh::import_gltf;
+use crate::mesh::import_mesh_file;
 use crate::rig::{
     Baker, Project, default_frame, load_project, read_project, retarget, sample_clip,
 };
@@ -57,9 +57,7 @@ pub fn run(args: &BakeArgs, out: &mut Output) -> Result<(), CliError> {
 }
 
 fn is_gltf(path: &Path) -> bool {
-    path.extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("glb") || e.eq_ignore_ascii_case("gltf"))
+    crate::mesh::is_mesh_file(path)
 }
 
 fn baker(path: &Path, project: &Project) -> Result<Baker, CliError> {
@@ -152,7 +150,7 @@ fn bake_clip(args: &BakeArgs) -> Result<String, CliError> {
     let loaded = load_project(&args.project).map_err(|e| CliError::input(e.to_string()))?;
     let mut baker = baker(&args.project, &loaded.project)?;
     let file = args.animation.display().to_string();
-    let source = import_gltf(&args.animation).map_err(|e| CliError::input(e.to_string()))?;
+    let source = import_mesh_file(&args.animation).map_err(|e| CliError::input(e.to_string()))?;
     let names: Vec<&str> = source.animations.iter().map(|a| a.name.as_str()).collect();
     let available = || {
         if names.is_empty() {

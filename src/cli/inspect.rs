@@ -44,7 +44,7 @@ pub use project_report::{CoverageSettings, ProjectReport};
 
 use super::{CliError, Output};
 use crate::demo;
-use crate::mesh::{MeshAsset, import_gltf};
+use crate::mesh::{MeshAsset, import_mesh_file};
 use crate::rig::{LoadedProject, load_project};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -109,10 +109,10 @@ fn kind_of(path: &Path) -> Result<FileKind, CliError> {
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     match extension.as_deref() {
-        Some("glb" | "gltf") => Ok(FileKind::Mesh),
+        Some("glb" | "gltf" | "fbx") => Ok(FileKind::Mesh),
         Some("json") => Ok(FileKind::Project),
         _ => Err(CliError::input(format!(
-            "{}: not a mesh (.glb, .gltf) or project (.json)",
+            "{}: not a mesh (.glb, .gltf, .fbx) or project (.json)",
             path.display()
         ))),
     }
@@ -132,7 +132,7 @@ pub fn report(args: &InspectArgs) -> Result<InspectReport, CliError> {
     };
     match kind_of(path)? {
         FileKind::Mesh => {
-            let asset = import_gltf(path).map_err(|e| CliError::input(e.to_string()))?;
+            let asset = import_mesh_file(path).map_err(|e| CliError::input(e.to_string()))?;
             let file = path.display().to_string();
             Ok(InspectReport {
                 schema: SCHEMA,

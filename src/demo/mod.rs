@@ -171,6 +171,7 @@ pub fn build_demo() -> DemoCharacter {
         }],
         animations: Vec::new(),
         report: Default::default(),
+        source: Default::default(),
     };
     DemoCharacter {
         asset,

@@ -4,7 +4,8 @@
 //! clarity, and the editor's fallback when there is no GPU adapter. Per vertex of every
 //! primitive of every instance ("part"):
 //!
-//! 1. morph in mesh space: `d = Σ_s w_s Δp_s`, `p = base + d`, `n = base_n + Σ_s w_s Δn_s`,
+//! 1. morph in mesh space (a blend channel's weight first spread over its in-between targets,
+//!    [`crate::mesh::SourceInfo::expand_channels`]): `d = Σ_s w_s Δp_s`, `p = base + d`, `n = base_n + Σ_s w_s Δn_s`,
 //!    summing shapes in ascending shape order;
 //! 2. skin: `M = Σ_j w_j M_j` over the vertex's four joint slots (slot order), with `M_j` the
 //!    instance skin's [`crate::mesh::Skin::joint_matrices`]; a part that is not skinned uses
@@ -185,9 +186,10 @@ pub fn deform(asset: &MeshAsset, pose: &ScenePose) -> DeformedScene {
             let primitive = part_primitive(asset, part)?;
             let mesh = asset.instances.get(part.instance)?.mesh;
             let shapes = shape_table.get(mesh).map_or(&[][..], Vec::as_slice);
-            let weights: Vec<f32> = (0..primitive.targets.len())
+            let mut weights: Vec<f32> = (0..primitive.targets.len())
                 .map(|t| shapes.get(t).map_or(0.0, |&s| pose.weight(s)))
                 .collect();
+            asset.source.expand_channels(mesh, &mut weights);
             let placement = match part_binding(asset, part) {
                 PartBinding::Skinned { skin } => Placement::Skinned(&skins[skin]),
                 PartBinding::Rigid { node } => {

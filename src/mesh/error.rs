@@ -56,6 +56,9 @@ pub enum ImportErrorKind {
     /// The file is well-formed but its content breaks a glTF rule we rely on.
     #[error("{0}")]
     Invalid(String),
+    /// ufbx refused the FBX file.
+    #[error("not a readable FBX file: {0}")]
+    Fbx(String),
     /// The file uses a glTF feature this importer does not support.
     #[error("unsupported: {0}")]
     Unsupported(String),

@@ -92,6 +92,7 @@ pub fn import_gltf_slice(
         instances,
         animations,
         report,
+        source: super::SourceInfo::default(),
     })
 }
 

@@ -1,4 +1,4 @@
-//! The CPU mesh model and its glTF 2.0 importer.
+//! The CPU mesh model and its glTF 2.0 and FBX importers.
 //!
 //! [`import_gltf`] reads a `.gltf` (with `data:` URIs or external buffers beside it) or a
 //! `.glb` into a [`MeshAsset`]: meshes as triangle lists with morph targets and skin
@@ -17,18 +17,22 @@ mod animation;
 mod base64;
 mod bounds;
 mod buffers;
+mod control_points;
 pub mod deform;
 mod error;
+mod fbx_import;
 mod glb;
 mod gltf_export;
 mod gltf_import;
 mod import_animation;
 mod import_mesh;
 mod import_scene;
+mod mesh_file;
 mod normals;
 mod pose;
 mod shapes;
 mod skeleton;
+mod source;
 mod topology;
 mod transform;
 
@@ -36,17 +40,21 @@ use glam::{Mat4, Vec3};
 
 pub use animation::{AnimatedProperty, Animation, AnimationChannel, ChannelValues, Interpolation};
 pub use bounds::Aabb;
+pub use control_points::{PosedControlPoints, control_points_of, posed_control_points};
 pub use deform::{DeformedPart, DeformedScene, deform};
 pub use error::{ImportError, ImportErrorKind};
+pub use fbx_import::{MAX_FBX_BYTES, import_fbx, import_fbx_slice};
 pub use gltf_export::{ExportError, write_glb};
 pub use gltf_import::{import_gltf, import_gltf_slice};
+pub use mesh_file::{MESH_EXTENSIONS, import_mesh_file, is_fbx_file, is_mesh_file};
 pub use normals::area_weighted_normals;
 pub use pose::ScenePose;
 pub use shapes::ShapeInfo;
 pub use skeleton::{Node, Skin, world_from_local};
+pub use source::{ControlPointMap, ShapeChannel, SourceInfo, key_weights};
 pub use transform::Transform;
 
-/// Everything imported from one glTF file.
+/// Everything imported from one glTF or FBX file.
 #[derive(Clone, Debug, Default)]
 pub struct MeshAsset {
     /// The file's stem ("Fox" for `Fox.glb`), for display.
@@ -63,6 +71,8 @@ pub struct MeshAsset {
     pub animations: Vec<Animation>,
     /// What the importer had to fix or skip.
     pub report: ImportReport,
+    /// What the source file holds beyond glTF's model (FBX units, control points, in-betweens).
+    pub source: SourceInfo,
 }
 
 /// A mesh: primitives that share one set of morph targets (shapes).
@@ -218,8 +228,14 @@ impl MeshAsset {
     /// Every morph target of every mesh as a named shape, `"{mesh}/{target}"`, unique across
     /// the asset (clashes get `#2`, `#3`, ...). A target shared by a mesh's primitives is
     /// one shape.
+    /// In-between targets of a blend-shape channel are not shapes: their channel's shape drives
+    /// them.
     pub fn shapes(&self) -> Vec<ShapeInfo> {
-        shapes::shapes(&self.meshes)
+        let mut shapes = shapes::shapes(&self.meshes);
+        if !self.source.channels.is_empty() {
+            shapes.retain(|s| !self.source.is_inbetween(s.mesh, s.target));
+        }
+        shapes
     }
 
     /// Vertices of all primitives of all meshes (a mesh shown twice counts once).

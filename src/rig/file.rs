@@ -174,13 +174,34 @@ pub struct LoadedProject {
 /// Reads a project and its mesh, and checks that every joint and shape it names exists. The problems
 /// of the project on its own and against its mesh are reported together, so that one round of fixes
 /// suffices.
+///
+/// A mesh file (`.glb`, `.gltf`, `.fbx`) is accepted too: it becomes a project without regions
+/// whose mesh is that file, as when the editor opens one.
 pub fn load_project(path: &Path) -> Result<LoadedProject, ProjectError> {
+    if crate::mesh::is_mesh_file(path) {
+        let asset = crate::mesh::import_mesh_file(path).map_err(|e| ProjectError::Mesh {
+            path: path.to_owned(),
+            source: Box::new(e),
+        })?;
+        let mesh = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        return Ok(LoadedProject {
+            path: path.to_owned(),
+            project: Project {
+                mesh,
+                regions: Vec::new(),
+            },
+            asset,
+        });
+    }
     let text = std::fs::read_to_string(path).map_err(|source| ProjectError::Read {
         path: path.to_owned(),
         source,
     })?;
     let project = parse_document(path, &text)?;
-    let asset = match crate::mesh::import_gltf(&mesh_path(path, &project)) {
+    let asset = match crate::mesh::import_mesh_file(&mesh_path(path, &project)) {
         Ok(asset) => asset,
         Err(e) => {
             // Problems of the project itself still come first; the mesh error then stands alone.

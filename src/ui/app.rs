@@ -515,12 +515,10 @@ impl EditorApp {
     }
 
     fn open_now(&mut self, ctx: &egui::Context, path: PathBuf) {
-        let is_mesh = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("glb") || e.eq_ignore_ascii_case("gltf"));
+        let is_mesh = crate::mesh::is_mesh_file(&path);
         if is_mesh {
             self.jobs.spawn("importing", ctx, move || {
-                let result = crate::mesh::import_gltf(&path).map_err(|e| e.to_string());
+                let result = crate::mesh::import_mesh_file(&path).map_err(|e| e.to_string());
                 JobDone::Mesh(result, path, DialogPurpose::Open)
             });
         } else {
@@ -550,7 +548,7 @@ impl EditorApp {
     /// Replaces the current project's mesh by a glTF file, keeping the regions.
     pub fn import_mesh(&mut self, ctx: &egui::Context, path: PathBuf) {
         self.jobs.spawn("importing", ctx, move || {
-            let result = crate::mesh::import_gltf(&path).map_err(|e| e.to_string());
+            let result = crate::mesh::import_mesh_file(&path).map_err(|e| e.to_string());
             JobDone::Mesh(result, path, DialogPurpose::ImportMesh)
         });
     }
@@ -664,7 +662,7 @@ impl EditorApp {
             Err(e) => return self.error(format!("the autosave could not be read: {e}")),
         };
         let asset = match &sidecar.mesh_path {
-            Some(mesh) => crate::mesh::import_gltf(mesh).map_err(|e| e.to_string()),
+            Some(mesh) => crate::mesh::import_mesh_file(mesh).map_err(|e| e.to_string()),
             None => crate::mesh::import_gltf_slice(DEMO_MESH_GLB, None, "demo_arm.glb")
                 .map_err(|e| e.to_string()),
         };

@@ -111,9 +111,11 @@ pub fn file_dialog(
         let mut dialog = rfd::FileDialog::new();
         dialog = match purpose {
             DialogPurpose::Open => dialog
-                .add_filter("posespace project or glTF mesh", &["json", "glb", "gltf"])
+                .add_filter("posespace project or mesh", &["json", "glb", "gltf", "fbx"])
                 .add_filter("any file", &["*"]),
-            DialogPurpose::ImportMesh => dialog.add_filter("glTF mesh", &["glb", "gltf"]),
+            DialogPurpose::ImportMesh => {
+                dialog.add_filter("glTF or FBX mesh", &["glb", "gltf", "fbx"])
+            }
             DialogPurpose::SaveAs => dialog.add_filter("posespace project", &["json"]),
             DialogPurpose::ExportRegion => dialog.add_filter("region setup", &["json"]),
         };

@@ -216,6 +216,7 @@ mod support {
                 ],
             }],
             report: Default::default(),
+            source: Default::default(),
         }
     }
 }
