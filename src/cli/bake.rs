@@ -7,9 +7,11 @@ use super::csv::{CsvError, Table};
 use super::output::write_file_atomically;
 use super::weights::csv_field;
 use super::{CliError, Output};
+use crate::mesh::Animation;
 use crate::mesh::import_mesh_file;
 use crate::rig::{
-    Baker, Project, default_frame, load_project, read_project, retarget, sample_clip,
+    Baker, ClipFrames, LoadedProject, Project, default_frame, load_project, read_project, retarget,
+    sample_clip,
 };
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -20,8 +22,9 @@ pub struct BakeArgs {
     /// The project file (`.json`).
     pub project: PathBuf,
     /// The animation: a CSV table (a `frame` column and `region/dof` columns; a DOF without a column
-    /// stays at its default) or a `.glb` / `.gltf` file with animation clips.
-    #[arg(long, value_name = "A.csv|A.glb")]
+    /// stays at its default) or a `.glb` / `.gltf` / `.fbx` file with animation clips (FBX
+    /// animation stacks).
+    #[arg(long, value_name = "A.csv|A.glb|A.fbx")]
     pub animation: PathBuf,
     /// The glTF clip to bake (may be left out when the file has exactly one).
     #[arg(long, value_name = "NAME")]
@@ -44,7 +47,7 @@ pub fn run(args: &BakeArgs, out: &mut Output) -> Result<(), CliError> {
     } else {
         if args.clip.is_some() || args.fps.is_some() {
             return Err(CliError::input(format!(
-                "{}: --clip and --fps apply to glTF animations (.glb, .gltf), not to CSV",
+                "{}: --clip and --fps apply to glTF and FBX animations (.glb, .gltf, .fbx), not to CSV",
                 args.animation.display()
             )));
         }
@@ -56,11 +59,11 @@ pub fn run(args: &BakeArgs, out: &mut Output) -> Result<(), CliError> {
     }
 }
 
-fn is_gltf(path: &Path) -> bool {
+pub(super) fn is_gltf(path: &Path) -> bool {
     crate::mesh::is_mesh_file(path)
 }
 
-fn baker(path: &Path, project: &Project) -> Result<Baker, CliError> {
+pub(super) fn baker(path: &Path, project: &Project) -> Result<Baker, CliError> {
     Baker::new(project).map_err(|e| CliError::input(format!("{}: {e}", path.display())))
 }
 
@@ -96,23 +99,39 @@ impl WeightTable {
 fn bake_csv(args: &BakeArgs) -> Result<String, CliError> {
     let project = read_project(&args.project).map_err(|e| CliError::input(e.to_string()))?;
     let mut baker = baker(&args.project, &project)?;
-    let table = Table::read(&args.animation)?;
-    let (frame_column, columns) = animation_columns(&table, &baker.dof_names())?;
-    let defaults = default_frame(&project);
-    let mut values = defaults.clone();
+    let (labels, values, file) = csv_frames(&args.animation, &project, &baker)?;
+    let width = baker.width();
     let mut out = WeightTable::new(&baker);
-    for (i, row) in table.rows.iter().enumerate() {
-        let frame = table.number(&row[frame_column])?;
-        values.copy_from_slice(&defaults);
-        for &(column, dof) in &columns {
-            values[dof] = table.number(&row[column])?;
-        }
+    for (i, &frame) in labels.iter().enumerate() {
         baker
-            .bake_frame(i, &values, &mut out.row)
-            .map_err(|e| CliError::input(format!("{}: {e}", table.file)))?;
+            .bake_frame(i, &values[i * width..(i + 1) * width], &mut out.row)
+            .map_err(|e| CliError::input(format!("{file}: {e}")))?;
         out.push(frame);
     }
     Ok(out.text)
+}
+
+/// A CSV table of DOF values: each row's `frame` label and every DOF value of the project
+/// (row-major, defaults where the table has no column), and the file's name for errors.
+pub(super) fn csv_frames(
+    path: &Path,
+    project: &Project,
+    baker: &Baker,
+) -> Result<(Vec<f64>, Vec<f64>, String), CliError> {
+    let table = Table::read(path)?;
+    let (frame_column, columns) = animation_columns(&table, &baker.dof_names())?;
+    let defaults = default_frame(project);
+    let mut labels = Vec::with_capacity(table.rows.len());
+    let mut values = Vec::with_capacity(table.rows.len() * defaults.len());
+    for row in &table.rows {
+        labels.push(table.number(&row[frame_column])?);
+        let start = values.len();
+        values.extend_from_slice(&defaults);
+        for &(column, dof) in &columns {
+            values[start + dof] = table.number(&row[column])?;
+        }
+    }
+    Ok((labels, values, table.file.clone()))
 }
 
 /// The `frame` column and, for every other column, its index in a frame (by its `region/dof` name).
@@ -150,31 +169,8 @@ fn bake_clip(args: &BakeArgs) -> Result<String, CliError> {
     let loaded = load_project(&args.project).map_err(|e| CliError::input(e.to_string()))?;
     let mut baker = baker(&args.project, &loaded.project)?;
     let file = args.animation.display().to_string();
-    let source = import_mesh_file(&args.animation).map_err(|e| CliError::input(e.to_string()))?;
-    let names: Vec<&str> = source.animations.iter().map(|a| a.name.as_str()).collect();
-    let available = || {
-        if names.is_empty() {
-            "the file has no clips".to_owned()
-        } else {
-            format!("available clips: {}", names.join(", "))
-        }
-    };
-    let clip = match (&args.clip, source.animations.as_slice()) {
-        (Some(name), clips) => clips.iter().find(|a| &a.name == name).ok_or_else(|| {
-            CliError::input(format!("{file}: no clip \"{name}\" ({})", available()))
-        })?,
-        (None, [only]) => only,
-        (None, _) => {
-            return Err(CliError::input(format!(
-                "{file}: name the clip to bake with --clip ({})",
-                available()
-            )));
-        }
-    };
-    let clip = retarget(clip, &source.nodes, &loaded.asset.nodes);
     let fps = args.fps.unwrap_or(DEFAULT_FPS);
-    let frames = sample_clip(&loaded.asset, &loaded.project, &clip, fps)
-        .map_err(|e| CliError::input(format!("{file}: {e}")))?;
+    let (frames, _) = clip_frames(&loaded, &args.animation, args.clip.as_deref(), fps)?;
     let width = baker.width();
     let mut out = WeightTable::new(&baker);
     for (i, _) in frames.times.iter().enumerate() {
@@ -185,4 +181,40 @@ fn bake_clip(args: &BakeArgs) -> Result<String, CliError> {
         out.push(i as f64);
     }
     Ok(out.text)
+}
+
+/// The clip `clip` (or the file's only one) of the mesh file `path`, moved onto the project
+/// mesh's nodes and sampled at `fps`: the DOF values per frame, and the clip itself.
+pub(super) fn clip_frames(
+    loaded: &LoadedProject,
+    path: &Path,
+    clip: Option<&str>,
+    fps: f64,
+) -> Result<(ClipFrames, Animation), CliError> {
+    let file = path.display().to_string();
+    let source = import_mesh_file(path).map_err(|e| CliError::input(e.to_string()))?;
+    let names: Vec<&str> = source.animations.iter().map(|a| a.name.as_str()).collect();
+    let available = || {
+        if names.is_empty() {
+            "the file has no clips".to_owned()
+        } else {
+            format!("available clips: {}", names.join(", "))
+        }
+    };
+    let chosen = match (clip, source.animations.as_slice()) {
+        (Some(name), clips) => clips.iter().find(|a| a.name == name).ok_or_else(|| {
+            CliError::input(format!("{file}: no clip \"{name}\" ({})", available()))
+        })?,
+        (None, [only]) => only,
+        (None, _) => {
+            return Err(CliError::input(format!(
+                "{file}: name the clip to bake with --clip ({})",
+                available()
+            )));
+        }
+    };
+    let chosen = retarget(chosen, &source.nodes, &loaded.asset.nodes);
+    let frames = sample_clip(&loaded.asset, &loaded.project, &chosen, fps)
+        .map_err(|e| CliError::input(format!("{file}: {e}")))?;
+    Ok((frames, chosen))
 }

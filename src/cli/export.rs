@@ -1,4 +1,5 @@
-//! `posespace export`: a project's regions as setups a runtime evaluates without posespace.
+//! `posespace export`: a project's regions as setups a runtime evaluates without posespace, or
+//! (`--gltf`) the whole rig as one glTF file.
 
 use super::CliError;
 use super::output::write_file_atomically;
@@ -16,12 +17,36 @@ pub struct ExportArgs {
     #[arg(long, value_name = "NAME")]
     pub region: Option<String>,
     /// Where to write the setup JSON (replaced atomically).
-    #[arg(long, value_name = "F.json")]
-    pub out: PathBuf,
+    #[arg(long, value_name = "F.json", required_unless_present = "gltf")]
+    pub out: Option<PathBuf>,
+    /// Write the whole rig as one binary glTF instead: mesh, skin, skeleton and every corrective
+    /// as morph targets (names in `extras.targetNames`), replaced atomically. A mesh file
+    /// (`.glb`, `.gltf`, `.fbx`) may stand for the project.
+    #[arg(long, value_name = "RIG.glb", conflicts_with_all = ["out", "region"])]
+    pub gltf: Option<PathBuf>,
+    /// With `--gltf`: one clip in the file, with the joint animation and the baked corrective
+    /// weights as a morph-weights channel. A CSV of DOF values (frame `n` at `n / fps` seconds)
+    /// or a `.glb` / `.gltf` / `.fbx` clip (sampled at `--fps`).
+    #[arg(long, value_name = "A.csv|A.glb|A.fbx", requires = "gltf")]
+    pub animation: Option<PathBuf>,
+    /// With `--animation` from a glTF or FBX file: the clip (may be left out when there is one).
+    #[arg(long, value_name = "NAME", requires = "animation")]
+    pub clip: Option<String>,
+    /// With `--animation`: frames per second (default 30).
+    #[arg(long, value_name = "FPS", requires = "animation")]
+    pub fps: Option<f64>,
 }
 
 /// Runs the command.
 pub fn run(args: &ExportArgs) -> Result<(), CliError> {
+    if let Some(gltf) = &args.gltf {
+        return super::export_gltf::run(args, gltf);
+    }
+    let Some(out) = &args.out else {
+        return Err(CliError::input(
+            "name the output with --out F.json or --gltf RIG.glb",
+        ));
+    };
     let file = args.project.display().to_string();
     let project = read_project(&args.project).map_err(|e| CliError::input(e.to_string()))?;
     let built = |e: crate::rig::export::SetupError| CliError::input(format!("{file}: {e}"));
@@ -42,5 +67,5 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
         }
         None => setups_to_json(&export_all(&project).map_err(built)?),
     };
-    write_file_atomically(&args.out, &text)
+    write_file_atomically(out, &text)
 }

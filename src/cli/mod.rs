@@ -3,6 +3,7 @@
 pub mod bake;
 pub mod csv;
 pub mod export;
+pub mod export_gltf;
 pub mod inspect;
 pub mod mirror;
 pub mod output;

@@ -61,8 +61,11 @@ pub(crate) struct SceneData {
     pub deltas: Vec<MorphDelta>,
     /// Normal deltas of shapes that have them, parallel to their entries.
     pub normal_deltas: Vec<NormalDelta>,
-    /// One per shape of the asset.
+    /// One per shape of the asset, then one per in-between target of a blend channel.
     pub shapes: Vec<ShapeSpan>,
+    /// Blend channels with in-betweens: the shape whose weight is the channel weight, and
+    /// `(span in shapes, full weight)` of each of its targets.
+    pub channels: Vec<(usize, Vec<(usize, f32)>)>,
     /// One per part.
     pub parts: Vec<PartSpan>,
     /// One per instance.
@@ -203,7 +206,34 @@ impl SceneData {
     }
 
     fn gather_shapes(&mut self, asset: &MeshAsset) -> Result<(), GpuError> {
-        for shape in asset.shapes() {
+        let shapes = asset.shapes();
+        // The shapes, then the in-between targets that only their channel drives.
+        let mut targets: Vec<(usize, usize)> = shapes.iter().map(|s| (s.mesh, s.target)).collect();
+        for channel in &asset.source.channels {
+            let Some(shape) = shapes
+                .iter()
+                .position(|s| s.mesh == channel.mesh && s.target == channel.shape_target)
+            else {
+                continue;
+            };
+            let mut keys = Vec::with_capacity(channel.keys.len());
+            for &(target, full) in &channel.keys {
+                let span = if target == channel.shape_target {
+                    shape
+                } else {
+                    targets.push((channel.mesh, target));
+                    targets.len() - 1
+                };
+                keys.push((span, full));
+            }
+            self.channels.push((shape, keys));
+        }
+        for (mesh, target) in targets {
+            let shape = crate::mesh::ShapeInfo {
+                name: String::new(),
+                mesh,
+                target,
+            };
             let first = u32::try_from(self.deltas.len()).map_err(|_| too_many("morph deltas"))?;
             let has_normals = self.parts.iter().any(|span| {
                 part_primitive(asset, span.part)
@@ -288,6 +318,14 @@ impl SceneData {
             .map_err(|_| GpuError::Unsupported("too many vertices".into()))
     }
 
+    /// How many spans at the end of [`Self::shapes`] are in-between targets.
+    fn inbetween_count(&self) -> usize {
+        self.channels
+            .iter()
+            .map(|(shape, keys)| keys.iter().filter(|k| k.0 != *shape).count())
+            .sum()
+    }
+
     /// Frees the per-vertex arrays once a deformer holds what it needs of them (on the GPU, or in
     /// the asset it keeps); the palette layout and dispatch tables stay.
     pub fn release_vertex_data(&mut self) {
@@ -321,11 +359,26 @@ impl SceneData {
     /// The morph dispatches for `pose`: one per shape with a nonzero weight and entries, in
     /// shape order (the order the CPU reference sums in).
     pub fn dispatches(&self, pose: &ScenePose) -> Vec<MorphDispatch> {
+        let mut weights: Vec<f32> = (0..self.shapes.len()).map(|i| pose.weight(i)).collect();
+        // In-between spans have no shape of their own; their channel's rule weighs them.
+        let first_inbetween = self.shapes.len().saturating_sub(self.inbetween_count());
+        for w in weights.iter_mut().skip(first_inbetween) {
+            *w = 0.0;
+        }
+        for (shape, keys) in &self.channels {
+            let full: Vec<f32> = keys.iter().map(|k| k.1).collect();
+            let effective = crate::mesh::key_weights(&full, pose.weight(*shape));
+            for (&(span, _), w) in keys.iter().zip(effective) {
+                if let Some(slot) = weights.get_mut(span) {
+                    *slot = w;
+                }
+            }
+        }
         self.shapes
             .iter()
             .enumerate()
             .filter_map(|(index, span)| {
-                let weight = pose.weight(index);
+                let weight = weights[index];
                 (weight != 0.0 && span.count > 0).then_some(MorphDispatch {
                     first: span.first,
                     count: span.count,

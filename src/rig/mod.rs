@@ -11,6 +11,7 @@ pub mod mirror;
 pub mod posing;
 pub mod project;
 pub mod region;
+pub mod rig_gltf;
 pub mod symmetry;
 pub mod validate;
 
@@ -26,4 +27,5 @@ pub use file::{
 pub use posing::{dof_values, linked_dofs, parse_dof_setting, pose_locals};
 pub use project::{FORMAT, Project, VERSION, migrate};
 pub use region::{Dof, ExtrapolationSetting, Pose, Region, RegionSettings};
+pub use rig_gltf::{BakedWeights, RigClip, RigExportError, rig_asset, rig_glb};
 pub use validate::{Problem, validate};

@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::print_stderr)]
 
 mod frames;
+mod gpu;
 mod hostile;
 mod models;
 mod support;

@@ -1,4 +1,4 @@
-//! The summary of an imported glTF asset: what `posespace inspect` says about a mesh.
+//! The summary of an imported glTF or FBX asset: what `posespace inspect` says about a mesh.
 
 use crate::mesh::{ImportReport, MeshAsset};
 use serde::Serialize;
@@ -22,6 +22,18 @@ pub struct MeshReport {
     pub animations: Vec<AnimationEntry>,
     /// What the importer fixed, generated or skipped.
     pub import: ImportEntry,
+    /// The file's own units and up axis, for formats that state them (FBX); absent for glTF.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub units: Option<UnitsEntry>,
+}
+
+/// The units and axes a file states; the importer converts to metres and +Y up.
+#[derive(Clone, Debug, Serialize)]
+pub struct UnitsEntry {
+    /// Metres per file unit (0.01 for Maya's centimetres).
+    pub unit_meters: f64,
+    /// The file's up axis (`+Y`, `+Z`, ...).
+    pub up_axis: String,
 }
 
 /// Sums over all meshes of an asset.
@@ -147,17 +159,42 @@ impl MeshReport {
     pub fn new(file: &str, asset: &MeshAsset) -> Self {
         let shapes = asset.shapes();
         let shape_name = |mesh: usize, target: usize| {
-            shapes
-                .iter()
-                .find(|s| s.mesh == mesh && s.target == target)
-                .map_or_else(|| format!("target{target}"), |s| s.name.clone())
+            let own = |target: usize| {
+                shapes
+                    .iter()
+                    .find(|s| s.mesh == mesh && s.target == target)
+                    .map(|s| s.name.clone())
+            };
+            // An in-between target is named after its channel's shape and its full weight.
+            let inbetween = asset.source.channels.iter().find_map(|c| {
+                let key = c
+                    .keys
+                    .iter()
+                    .find(|k| k.0 == target && c.shape_target != target);
+                (c.mesh == mesh).then_some(key).flatten().map(|k| {
+                    format!(
+                        "{} @{}",
+                        own(c.shape_target).unwrap_or_default(),
+                        shortest(k.1)
+                    )
+                })
+            });
+            inbetween
+                .or_else(|| own(target))
+                .unwrap_or_else(|| format!("target{target}"))
         };
         let meshes: Vec<MeshEntry> = asset
             .meshes
             .iter()
             .enumerate()
             .map(|(m, mesh)| {
-                let count = shapes.iter().filter(|s| s.mesh == m).count();
+                let count = mesh
+                    .primitives
+                    .iter()
+                    .map(|p| p.targets.len())
+                    .max()
+                    .unwrap_or(0)
+                    .max(mesh.target_names.len());
                 let targets = (0..count)
                     .map(|t| {
                         let of_target = mesh.primitives.iter().filter_map(|p| p.targets.get(t));
@@ -245,6 +282,10 @@ impl MeshReport {
                 })
                 .collect(),
             import: import_entry(&asset.report),
+            units: asset.source.unit_meters.map(|unit_meters| UnitsEntry {
+                unit_meters,
+                up_axis: asset.source.up_axis.clone().unwrap_or_else(|| "?".into()),
+            }),
         }
     }
 }

@@ -85,6 +85,17 @@ fn mesh_summary(out: &mut String, mesh: &MeshReport) {
         ),
     );
     line(out, "shapes", &t.shapes.to_string());
+    if let Some(units) = &mesh.units {
+        line(
+            out,
+            "units",
+            &format!(
+                "{} m per file unit, {} up (converted to metres, +Y up)",
+                num(units.unit_meters, 6),
+                units.up_axis
+            ),
+        );
+    }
     let skins: Vec<String> = mesh
         .skins
         .iter()

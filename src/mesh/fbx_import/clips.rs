@@ -105,12 +105,15 @@ fn frame_times(
         ));
     }
     let mut times: Vec<f64> = (0..=frames).map(|k| begin + k as f64 * step).collect();
+    // The end itself, unless a frame is already there (within what f32 keys can tell apart).
+    let tolerance = 1e-3 * step.max(1e-9);
+    times.retain(|&t| t <= end + tolerance);
     if let Some(last) = times.last_mut()
-        && *last > end
+        && (*last - end).abs() <= tolerance
     {
         *last = end;
     }
-    if times.last().is_some_and(|&l| l < end) {
+    if times.last().is_some_and(|&l| end - l > tolerance) {
         times.push(end);
     }
     times

@@ -128,7 +128,8 @@ pub(super) fn meshes(
                 node,
                 mesh: m,
                 skin: skin_index,
-                weights: Some(default_weights.clone()),
+                // glTF forbids an empty weight list on a node.
+                weights: (!default_weights.is_empty()).then(|| default_weights.clone()),
             });
         }
         source.control_points.push(ControlPointMap {
