@@ -535,6 +535,41 @@ mod tests {
     }
 
     #[test]
+    fn inbetween_targets_get_their_channel_rule_weights() {
+        // Target 0 is an in-between of the channel whose shape is target 1 (full at 0.5 and 1).
+        let mut asset = asset();
+        asset.meshes[0].primitives[1].targets[1].position_deltas[3] = Vec3::X;
+        asset.source.channels.push(crate::mesh::ShapeChannel {
+            mesh: 0,
+            shape_target: 1,
+            keys: vec![(0, 0.5), (1, 1.0)],
+        });
+        assert_eq!(asset.shapes().len(), 1, "the in-between is not a shape");
+        let data = SceneData::build(&asset).unwrap();
+        assert_eq!(data.shapes.len(), 2, "the shape, then the in-between");
+        assert!(data.shapes.iter().all(|s| s.count > 0));
+        let at = |x: f32| {
+            let pose = ScenePose {
+                weights: vec![x],
+                locals: Vec::new(),
+            };
+            let d = data.dispatches(&pose);
+            let weight = |first: u32| {
+                d.iter()
+                    .find(|m| m.first == first)
+                    .map_or(0.0, |m| m.weight)
+            };
+            (weight(data.shapes[0].first), weight(data.shapes[1].first))
+        };
+        // (main target, in-between)
+        assert_eq!(at(0.25), (0.0, 0.5));
+        assert_eq!(at(0.5), (0.0, 1.0));
+        assert_eq!(at(0.75), (0.5, 0.5));
+        assert_eq!(at(1.0), (1.0, 0.0));
+        assert_eq!(at(0.0), (0.0, 0.0));
+    }
+
+    #[test]
     fn empty_asset_builds() {
         let data = SceneData::build(&MeshAsset::default()).unwrap();
         assert!(data.rest.is_empty() && data.edges.is_empty());
