@@ -21,7 +21,9 @@ pub struct PosedControlPoints {
 
 /// The asset posed by `clip` at `time` seconds (the rest pose without a clip), per instance,
 /// in control-point order and file space. For a glTF asset, which has no control points, the
-/// vertices of its primitives are listed in order instead.
+/// vertices of its primitives are listed in order instead. A control point that no triangle
+/// uses (a stray point, or one only on a face of fewer than three corners) has no vertex to
+/// deform and is left at the origin.
 pub fn posed_control_points(
     asset: &MeshAsset,
     clip: Option<&Animation>,

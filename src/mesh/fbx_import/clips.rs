@@ -42,7 +42,7 @@ pub(super) fn animations(
             }
         };
         let (begin, end) = (stack.time_begin, stack.time_end);
-        if !begin.is_finite() || !end.is_finite() || end < begin {
+        if !begin.is_finite() || !(end - begin).is_finite() || end < begin {
             report
                 .warnings
                 .push(format!("clip {name:?}: its time range is broken; left out"));

@@ -55,7 +55,7 @@ pub(super) fn meshes(
         let name = mesh_name(fbx_mesh, scene, &nodes, m);
         let place = format!("mesh {m} {name:?}");
         let geometry = Geometry::build(fbx_mesh, ctx, &place)?;
-        let mut primitive = geometry.primitive(fbx_mesh);
+        let mut primitive = geometry.primitive();
         let mut skin_index = None;
         if let Some(deformer) = fbx_mesh.skin_deformers.first() {
             if fbx_mesh.skin_deformers.len() > 1 {
@@ -228,6 +228,7 @@ impl Geometry {
             let count = face.num_indices as usize;
             let Some(face_corners) = begin
                 .checked_add(count)
+                .filter(|&end| end <= mesh.num_indices)
                 .and_then(|end| corners.get(begin..end))
             else {
                 return Err(invalid(format!("face {f} lies outside the index list")));
@@ -287,7 +288,7 @@ impl Geometry {
         Ok(geometry)
     }
 
-    fn primitive(&self, _mesh: &ufbx::Mesh) -> Primitive {
+    fn primitive(&self) -> Primitive {
         Primitive {
             positions: self.positions.clone(),
             normals: self.normals.clone(),
