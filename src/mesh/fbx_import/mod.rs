@@ -47,6 +47,9 @@ pub fn import_fbx_slice(bytes: &[u8], label: &str) -> Result<MeshAsset, ImportEr
         ignore_embedded: true,
         // Hostile files nest nodes without end; a real rig is far shallower.
         node_depth_limit: 1024,
+        // What ufbx may allocate, so that a small file cannot claim unbounded memory.
+        temp_allocator: allocator_limit(),
+        result_allocator: allocator_limit(),
         ..ufbx::LoadOpts::default()
     };
     let scene = ufbx::load_memory(bytes, opts).map_err(|e| {
@@ -88,6 +91,16 @@ pub fn import_fbx_slice(bytes: &[u8], label: &str) -> Result<MeshAsset, ImportEr
         report,
         source,
     })
+}
+
+/// The most memory ufbx may use for the scene, and for its scratch space, per import.
+const MAX_UFBX_MEMORY: usize = 4 << 30;
+
+fn allocator_limit() -> ufbx::AllocatorOpts {
+    ufbx::AllocatorOpts {
+        memory_limit: MAX_UFBX_MEMORY,
+        ..ufbx::AllocatorOpts::default()
+    }
 }
 
 /// Units and axes as the file states them, and the way back to the file's space.
