@@ -65,8 +65,11 @@ pub(super) fn meshes(
                 ));
             }
             let fallback = nodes.first().copied().unwrap_or(0);
-            let (skin, attributes) =
+            let (mut skin, attributes) =
                 skin(deformer, &geometry, index, fallback, ctx, &place, report)?;
+            if skin.name.is_empty() {
+                skin.name = format!("{name}/skin");
+            }
             primitive.skin = Some(attributes);
             skin_index = Some(built.skins.len());
             built.skins.push(skin);
@@ -441,11 +444,7 @@ fn skin(
     let name = deformer.element.name.to_string();
     Ok((
         Skin {
-            name: if name.is_empty() {
-                format!("{place} skin")
-            } else {
-                name
-            },
+            name,
             joints,
             inverse_bind_matrices,
             skeleton: None,
