@@ -11,4 +11,5 @@ mod export;
 mod inspect;
 mod mirror;
 mod render;
+mod rig_gltf;
 mod weights;

@@ -4,6 +4,7 @@
 // A failing unwrap is how a test fails; tests print the figures they measure.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::print_stderr)]
 
+mod fbx;
 mod labels;
 mod pose_space;
 mod recovery;

@@ -1,4 +1,5 @@
-//! The files posespace reads and writes: glTF import (real models made by others, crafted and hostile
+//! The files posespace reads and writes: FBX import (the shared Maya and Blender files against the
+//! frames those applications evaluated, hostile files), glTF import (real models made by others, crafted and hostile
 //! files) and export, the project file, mirroring, exported setups read by an independent runtime,
 //! the built-in demo character, and sculpting at a pose (posed export, inversion, the sidecar).
 // A failing unwrap is how a test fails; tests print the figures they measure.
@@ -6,6 +7,7 @@
 
 mod demo;
 mod export_runtime;
+mod fbx;
 mod gltf_export;
 mod gltf_import;
 mod mirror;
