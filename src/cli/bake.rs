@@ -191,6 +191,19 @@ pub(super) fn clip_frames(
     clip: Option<&str>,
     fps: f64,
 ) -> Result<(ClipFrames, Animation), CliError> {
+    let chosen = pick_clip(loaded, path, clip)?;
+    let frames = sample_clip(&loaded.asset, &loaded.project, &chosen, fps)
+        .map_err(|e| CliError::input(format!("{}: {e}", path.display())))?;
+    Ok((frames, chosen))
+}
+
+/// The clip `clip` (or the file's only one) of the mesh file `path`, moved onto the project mesh's
+/// nodes. A missing or ambiguous clip is an input error that lists the clips there are.
+pub(super) fn pick_clip(
+    loaded: &LoadedProject,
+    path: &Path,
+    clip: Option<&str>,
+) -> Result<Animation, CliError> {
     let file = path.display().to_string();
     let source = import_mesh_file(path).map_err(|e| CliError::input(e.to_string()))?;
     let names: Vec<&str> = source.animations.iter().map(|a| a.name.as_str()).collect();
@@ -208,13 +221,10 @@ pub(super) fn clip_frames(
         (None, [only]) => only,
         (None, _) => {
             return Err(CliError::input(format!(
-                "{file}: name the clip to bake with --clip ({})",
+                "{file}: name the clip with --clip ({})",
                 available()
             )));
         }
     };
-    let chosen = retarget(chosen, &source.nodes, &loaded.asset.nodes);
-    let frames = sample_clip(&loaded.asset, &loaded.project, &chosen, fps)
-        .map_err(|e| CliError::input(format!("{file}: {e}")))?;
-    Ok((frames, chosen))
+    Ok(retarget(chosen, &source.nodes, &loaded.asset.nodes))
 }

@@ -31,6 +31,9 @@ pub struct ObjMesh {
     pub normals: Vec<Vec3>,
     /// Triangles as indices into `positions`.
     pub triangles: Vec<[u32; 3]>,
+    /// Faces of any size as indices into `positions`, written after the triangles: a file's own
+    /// polygons (an FBX mesh's, as Maya and Blender write them).
+    pub polygons: Vec<Vec<u32>>,
 }
 
 /// The text of an OBJ file holding `meshes`, one object each (see the module docs).
@@ -55,6 +58,18 @@ pub fn write_obj(meshes: &[ObjMesh]) -> String {
             } else {
                 let _ = writeln!(out, "f {a} {b} {c}");
             }
+        }
+        for polygon in &mesh.polygons {
+            let mut line = String::from("f");
+            for &i in polygon {
+                let i = i as usize + base;
+                let _ = if with_normals {
+                    write!(line, " {i}//{i}")
+                } else {
+                    write!(line, " {i}")
+                };
+            }
+            let _ = writeln!(out, "{line}");
         }
         base += mesh.positions.len();
     }
@@ -265,7 +280,22 @@ mod tests {
             positions: vec![Vec3::ZERO, Vec3::new(0.1, 1e-20, -3.5), Vec3::Y],
             normals: vec![Vec3::Z; 3],
             triangles: vec![[0, 1, 2]],
+            polygons: Vec::new(),
         }
+    }
+
+    #[test]
+    fn polygons_are_written_as_they_are() {
+        let quad = ObjMesh {
+            name: "cube".into(),
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::ONE, Vec3::Y],
+            polygons: vec![vec![0, 1, 2, 3]],
+            ..ObjMesh::default()
+        };
+        let text = write_obj(&[tri(), quad]);
+        assert!(text.ends_with("f 4 5 6 7\n"), "{text}");
+        let data = parse_obj(Path::new("a.obj"), &text).unwrap();
+        assert_eq!(data.positions.len(), 7);
     }
 
     #[test]

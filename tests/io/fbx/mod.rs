@@ -3,6 +3,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::print_stderr)]
 
+mod cli_posed;
 mod frames;
 mod gpu;
 mod hostile;
