@@ -63,7 +63,7 @@ fn is_gltf(path: &Path) -> bool {
 }
 
 fn baker(path: &Path, project: &Project) -> Result<Baker, CliError> {
-    Baker::new(project).map_err(|e| CliError::input(format!("{}: {e}", path.display())))
+    Baker::new(project).map_err(|e| CliError::region(&path.display().to_string(), &e))
 }
 
 /// The output: a header `frame,<shape>,...` and one row per frame.

@@ -57,12 +57,13 @@ impl Table {
     /// Reads and parses `path`.
     pub fn read(path: &Path) -> Result<Self, CsvError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| CsvError {
-            file: file.clone(),
-            line: 1,
-            column: 1,
-            message: format!("cannot read the file: {e}"),
-        })?;
+        let text = crate::fileio::read_regular_text(path, crate::fileio::limits::CSV_BYTES)
+            .map_err(|e| CsvError {
+                file: file.clone(),
+                line: 1,
+                column: 1,
+                message: format!("cannot read the file: {e}"),
+            })?;
         Self::parse(&file, &text)
     }
 

@@ -24,7 +24,10 @@ pub struct ExportArgs {
 pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     let file = args.project.display().to_string();
     let project = read_project(&args.project).map_err(|e| CliError::input(e.to_string()))?;
-    let built = |e: crate::rig::export::SetupError| CliError::input(format!("{file}: {e}"));
+    let built = |e: crate::rig::export::SetupError| match e {
+        crate::rig::export::SetupError::Build(region) => CliError::region(&file, &region),
+        other => CliError::input(format!("{file}: {other}")),
+    };
     let text = match &args.region {
         Some(name) => {
             let index = project.region_index(name).ok_or_else(|| {

@@ -84,6 +84,20 @@ impl CliError {
     }
 }
 
+impl CliError {
+    /// A region's pose space could not be built: an engine invariant that failed
+    /// ([`crate::interp::BuildError::Internal`]) is an internal failure (exit 1), anything else is the
+    /// input's fault (exit 2). `file` names the input in the message.
+    pub fn region(file: &str, e: &crate::rig::RegionError) -> Self {
+        let message = format!("{file}: {e}");
+        if matches!(e.error, crate::interp::BuildError::Internal(_)) {
+            Self::internal(message)
+        } else {
+            Self::input(message)
+        }
+    }
+}
+
 impl From<csv::CsvError> for CliError {
     fn from(e: csv::CsvError) -> Self {
         Self::input(e.to_string())

@@ -1,25 +1,14 @@
 //! Output files of commands, written so that a failure never leaves a half-written file.
 
 use super::CliError;
-use crate::rig::file::{temporary_path, write_temporary};
 use std::path::Path;
 
-/// Writes `text` to `path` the way the project saver does: to a temporary file beside it, synced, then
-/// renamed over `path` (atomic on one file system). A failure leaves `path` as it was.
+/// Writes `text` to `path` through [`crate::fileio::write_atomically`]: a random, exclusively created
+/// temporary file beside it, synced, then renamed over `path`. A failure leaves `path` as it was and
+/// no temporary file; a symlink planted at a temporary name is never followed.
 pub fn write_file_atomically(path: &Path, text: impl AsRef<[u8]>) -> Result<(), CliError> {
-    let failed = |why: String| CliError::input(format!("{}: cannot write: {why}", path.display()));
-    let temporary = write_temporary(path, text).map_err(|e| {
-        let _ = std::fs::remove_file(temporary_path(path));
-        match e {
-            crate::rig::ProjectError::Write { source, .. } => failed(source.to_string()),
-            other => failed(other.to_string()),
-        }
-    })?;
-    if let Err(e) = std::fs::rename(&temporary, path) {
-        let _ = std::fs::remove_file(&temporary);
-        return Err(failed(e.to_string()));
-    }
-    Ok(())
+    crate::fileio::write_atomically(path, text.as_ref(), false)
+        .map_err(|e| CliError::input(format!("{}: cannot write: {e}", path.display())))
 }
 
 /// Writes an image as PNG through [`write_file_atomically`], so a failure leaves no half image.

@@ -193,6 +193,7 @@ pub fn rest_index(rest: Option<&str>, samples: &SampleTable) -> Result<Option<us
 
 /// Explains a build error in terms of the sample file.
 pub fn build_error(file: &str, samples: &SampleTable, error: BuildError) -> CliError {
+    let error_text = error.to_string();
     match error {
         BuildError::DuplicatePoses { first, second } => CliError::input(format!(
             "{file}:{}:1: sample '{}' is the same pose as sample '{}' (line {})",
@@ -204,6 +205,7 @@ pub fn build_error(file: &str, samples: &SampleTable, error: BuildError) -> CliE
         BuildError::MissingRest { mode } => CliError::input(format!(
             "{file}: the {mode} extrapolation needs a rest pose: pass --rest NAME, or include one all-zero sample"
         )),
+        BuildError::Internal(_) => CliError::internal(format!("{file}: {error_text}")),
         other => CliError::input(format!("{file}: {other}")),
     }
 }

@@ -39,6 +39,20 @@ pub enum BuildError {
         /// The value.
         value: f64,
     },
+    /// A sample lies so far outside its normalisation range that the arithmetic would overflow.
+    #[error(
+        "sample {sample}, DOF {dof}: value {value} is more than {limit} range widths outside the DOF's range"
+    )]
+    OutOfRange {
+        /// Index of the sample.
+        sample: usize,
+        /// Index of the DOF.
+        dof: usize,
+        /// The value.
+        value: f64,
+        /// The limit, in range widths ([`super::MAX_NORMALISED`]).
+        limit: f64,
+    },
     /// Two samples are the same pose (equal after normalisation, within the tolerance).
     #[error("samples {first} and {second} are the same pose")]
     DuplicatePoses {

@@ -32,7 +32,9 @@ pub use coverage::{
 pub use error::{BuildError, QueryError};
 pub use locate::Locator;
 pub use options::{BuildOptions, Extrapolation};
-pub use pose_space::{Evaluation, Location, MAX_DOFS, POSE_TOLERANCE, PoseSpace, SimplexInfo};
+pub use pose_space::{
+    Evaluation, Location, MAX_DOFS, MAX_NORMALISED, POSE_TOLERANCE, PoseSpace, SimplexInfo,
+};
 pub use quality::{Sliver, simplex_quality, slivers};
 pub use random::SplitMix64;
 pub use rbf::{Rbf, RbfError, RbfKernel};

@@ -15,6 +15,67 @@ pub const MAX_DOFS: usize = MAX_DIM;
 /// Normalised distance below which two poses are the same, and a direction counts as flat.
 pub const POSE_TOLERANCE: f64 = 1e-9;
 
+/// Largest magnitude of a sample's normalised coordinate (its distance from the normalisation range's
+/// low end, in range widths). Past it the triangulation's arithmetic would overflow (a pose value of
+/// 1e308 over a range of 145); [`PoseSpace::build`] refuses such samples with
+/// [`BuildError::OutOfRange`].
+pub const MAX_NORMALISED: f64 = 1e6;
+
+/// How far (as a multiple of the samples' own extent, at least 1) a query's coordinate may lie from
+/// the samples' centre before it is clamped there. Every ordinary query is nearer and is evaluated
+/// exactly as given; a query of 1e300 would otherwise lose all precision in the nearest-hull-point
+/// arithmetic (weights of 0 or NaN).
+const FAR_QUERY: f64 = 1e6;
+
+/// The box far queries are clamped to: the centre of the samples' bounding box and the half-width,
+/// in every coordinate, beyond which a coordinate counts as far.
+#[derive(Clone, Debug)]
+struct FarQueries {
+    centre: Vec<f64>,
+    limit: f64,
+}
+
+impl FarQueries {
+    fn new(normalized: &[f64], dim: usize) -> Self {
+        let mut lo = vec![f64::INFINITY; dim];
+        let mut hi = vec![f64::NEG_INFINITY; dim];
+        for p in normalized.chunks_exact(dim) {
+            for c in 0..dim {
+                lo[c] = lo[c].min(p[c]);
+                hi[c] = hi[c].max(p[c]);
+            }
+        }
+        let centre: Vec<f64> = lo.iter().zip(&hi).map(|(l, h)| 0.5 * (l + h)).collect();
+        let extent = lo.iter().zip(&hi).map(|(l, h)| h - l).fold(0.0, f64::max);
+        Self {
+            centre,
+            limit: FAR_QUERY * extent.max(1.0),
+        }
+    }
+
+    /// `u` itself when it is near; otherwise `u` with each far coordinate clamped to the box (written
+    /// to `pulled`), and how far it moved (0 when near). Near coordinates are kept as they are, so the
+    /// nearest hull point of the clamped query is that of `u` to within `extent / limit`; the distance
+    /// to the hull is about the clamped one plus the move.
+    fn pull<'a>(&self, u: &'a [f64], pulled: &'a mut [f64; MAX_DIM]) -> (&'a [f64], f64) {
+        let far = u
+            .iter()
+            .zip(&self.centre)
+            .any(|(a, c)| (a - c).abs() > self.limit);
+        if !far {
+            return (u, 0.0);
+        }
+        let dim = u.len();
+        let mut moved = 0.0f64;
+        for c in 0..dim {
+            let (lo, hi) = (self.centre[c] - self.limit, self.centre[c] + self.limit);
+            pulled[c] = u[c].clamp(lo, hi);
+            moved = moved.hypot(u[c] - pulled[c]);
+        }
+        (&pulled[..dim], moved)
+    }
+}
+
 /// The triangulated pose space of one body region: its samples, their Delaunay triangulation (split
 /// symmetrically where co-spherical) and everything a query needs.
 ///
@@ -27,6 +88,7 @@ pub struct PoseSpace {
     lower: Vec<f64>,
     width: Vec<f64>,
     normalized: Vec<f64>,
+    far: FarQueries,
     frame: AffineFrame,
     complex: Option<Complex>,
     extrapolation: Extrapolation,
@@ -111,7 +173,19 @@ impl PoseSpace {
                 normalized.push((v - lower[c]) / width[c]);
             }
         }
+        if let Some(at) = normalized
+            .iter()
+            .position(|u| !(u.is_finite() && u.abs() <= MAX_NORMALISED))
+        {
+            return Err(BuildError::OutOfRange {
+                sample: at / dim,
+                dof: at % dim,
+                value: samples[at / dim].as_ref()[at % dim],
+                limit: MAX_NORMALISED,
+            });
+        }
         find_duplicate(&normalized, dim)?;
+        let far = FarQueries::new(&normalized, dim);
         let frame = AffineFrame::fit(&normalized, dim, POSE_TOLERANCE);
         let k = frame.rank();
         let complex = if k == 0 {
@@ -141,6 +215,7 @@ impl PoseSpace {
             lower,
             width,
             normalized,
+            far,
             frame,
             complex,
             extrapolation: options.extrapolation,
@@ -273,10 +348,12 @@ impl PoseSpace {
             return Location::Single;
         };
         let k = complex.dim;
+        let mut pulled = [0.0; MAX_DIM];
+        let (u, moved) = self.far.pull(u, &mut pulled);
         let mut z = [0.0; MAX_DIM];
         let off_subspace = self.frame.project(u, &mut z[..k]).sqrt();
         let landing = complex.locate(&z[..k], locator);
-        let distance = off_subspace.hypot(landing.outside.map_or(0.0, |(_, d)| d));
+        let distance = off_subspace.hypot(landing.outside.map_or(0.0, |(_, d)| d)) + moved;
         if distance <= POSE_TOLERANCE {
             Location::Inside {
                 simplex: landing.simplex as usize,
@@ -360,11 +437,16 @@ impl PoseSpace {
             return self.single(u, emit);
         };
         let k = complex.dim;
+        // A query far outside is clamped to a box a million times the samples' size first (its
+        // nearest hull point barely moves, and the arithmetic stays exact enough for the weights to
+        // sum to 1); the distance the clamp moved it is added back.
+        let mut pulled = [0.0; MAX_DIM];
+        let (u, moved) = self.far.pull(u, &mut pulled);
         let mut z = [0.0; MAX_DIM];
         let off_subspace = self.frame.project(u, &mut z[..k]).sqrt();
         let mut landing = complex.locate(&z[..k], locator);
         let in_subspace_distance = landing.outside.map_or(0.0, |(_, d)| d);
-        let distance = off_subspace.hypot(in_subspace_distance);
+        let distance = off_subspace.hypot(in_subspace_distance) + moved;
         if distance <= POSE_TOLERANCE {
             spread_landing(complex, &landing, 1.0, emit);
             return Location::Inside {
@@ -401,12 +483,14 @@ impl PoseSpace {
     }
 
     fn single(&self, u: &[f64], emit: &mut impl FnMut(u32, f64)) -> Location {
-        let distance = u
-            .iter()
-            .zip(self.normalized_sample(0))
-            .map(|(a, b)| (a - b).powi(2))
-            .sum::<f64>()
-            .sqrt();
+        let mut pulled = [0.0; MAX_DIM];
+        let (u, moved) = self.far.pull(u, &mut pulled);
+        let distance = moved
+            + u.iter()
+                .zip(self.normalized_sample(0))
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt();
         match self.extrapolation {
             Extrapolation::Fade { radius } if distance > 0.0 => {
                 let t = (distance / radius).min(1.0);

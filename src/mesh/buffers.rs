@@ -173,7 +173,8 @@ fn read_bounded(path: &Path, limit: u64) -> Result<Vec<u8>, ImportErrorKind> {
         path: path.to_owned(),
         source,
     };
-    let file = std::fs::File::open(path).map_err(io)?;
+    // A FIFO would block here forever and a device never ends: regular files only.
+    let file = crate::fileio::open_regular(path).map_err(|e| io(e.into()))?;
     let on_disk = file.metadata().map_err(io)?.len();
     let mut bytes = Vec::with_capacity(on_disk.min(limit) as usize);
     file.take(limit).read_to_end(&mut bytes).map_err(io)?;

@@ -37,12 +37,14 @@ const HARMLESS_REQUIRED_EXTENSIONS: &[&str] = &[
 /// TANGENT and its morph deltas, `TEXCOORD_n`, `COLOR_n`, `JOINTS_1`/`WEIGHTS_1`.
 pub fn import_gltf(path: &Path) -> Result<MeshAsset, ImportError> {
     let label = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| {
-        ErrorContext::new(&label).whole(ImportErrorKind::Io {
-            path: path.to_owned(),
-            source,
-        })
-    })?;
+    // A regular file only (a FIFO would block, `/dev/zero` never ends), with a stated size cap.
+    let bytes =
+        crate::fileio::read_regular_file(path, crate::fileio::limits::MESH_BYTES).map_err(|e| {
+            ErrorContext::new(&label).whole(ImportErrorKind::Io {
+                path: path.to_owned(),
+                source: e.into(),
+            })
+        })?;
     let base_dir = match path.parent() {
         Some(parent) if !parent.as_os_str().is_empty() => parent,
         _ => Path::new("."),
@@ -95,6 +97,65 @@ pub fn import_gltf_slice(
     })
 }
 
+/// Longest name (of a mesh, node, skin, accessor, animation or morph target) a model may hold, in
+/// bytes; a longer one is an error naming the field, so that a hostile file cannot make every report
+/// and message repeat megabytes.
+pub const MAX_NAME_BYTES: usize = 1024;
+
+/// Refuses any name longer than [`MAX_NAME_BYTES`], naming the field.
+fn check_name_lengths(root: &json::Root, ctx: ErrorContext<'_>) -> Result<(), ImportError> {
+    let too_long = |place: String, name: &str| {
+        ctx.at(
+            place,
+            ImportErrorKind::Invalid(format!(
+                "a name of {} bytes; names have at most {MAX_NAME_BYTES}",
+                name.len()
+            )),
+        )
+    };
+    let named = |list: &mut dyn Iterator<Item = Option<&String>>, what: &str| {
+        for (i, name) in list.enumerate() {
+            if let Some(name) = name
+                && name.len() > MAX_NAME_BYTES
+            {
+                return Err(too_long(format!("{what}[{i}].name"), name));
+            }
+        }
+        Ok(())
+    };
+    named(&mut root.meshes.iter().map(|m| m.name.as_ref()), "meshes")?;
+    named(&mut root.nodes.iter().map(|m| m.name.as_ref()), "nodes")?;
+    named(&mut root.skins.iter().map(|m| m.name.as_ref()), "skins")?;
+    named(
+        &mut root.accessors.iter().map(|m| m.name.as_ref()),
+        "accessors",
+    )?;
+    named(
+        &mut root.animations.iter().map(|m| m.name.as_ref()),
+        "animations",
+    )?;
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        let names = mesh
+            .extras
+            .as_ref()
+            .and_then(|extras| serde_json::from_str::<serde_json::Value>(extras.get()).ok())
+            .and_then(|extras| extras.get("targetNames").cloned());
+        if let Some(serde_json::Value::Array(names)) = names {
+            for (t, name) in names.iter().enumerate() {
+                if let Some(name) = name.as_str()
+                    && name.len() > MAX_NAME_BYTES
+                {
+                    return Err(too_long(
+                        format!("meshes[{m}].extras.targetNames[{t}]"),
+                        name,
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Parses the JSON and runs the `gltf` crate's validation (index ranges, required fields),
 /// after guarding the one place where that validation itself would panic.
 fn parse_and_validate(
@@ -118,6 +179,8 @@ fn parse_and_validate(
             "required extension {extension} only affects what this importer ignores (or is decoded as plain data)"
         ));
     }
+
+    check_name_lengths(&root, ctx)?;
 
     // gltf-json's primitive validation indexes `accessors[POSITION]` without a bounds check.
     for (m, mesh) in root.meshes.iter().enumerate() {

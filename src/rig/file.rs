@@ -4,7 +4,6 @@ use super::project::{MigrationError, Project, ProjectDocument, VERSION, migrate}
 use super::validate::{Problem, validate};
 use crate::mesh::MeshAsset;
 use std::fmt;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -75,14 +74,20 @@ pub enum ProjectError {
     },
 }
 
+/// Most problems an error message lists; the rest are counted ("and N more").
+pub const MAX_LISTED_PROBLEMS: usize = 50;
+
 struct ProblemList<'a>(&'a [Problem]);
 
 impl fmt::Display for ProblemList<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let n = self.0.len();
         write!(f, "{n} problem{}", if n == 1 { "" } else { "s" })?;
-        for p in self.0 {
+        for p in self.0.iter().take(MAX_LISTED_PROBLEMS) {
             write!(f, "\n  {p}")?;
+        }
+        if n > MAX_LISTED_PROBLEMS {
+            write!(f, "\n  and {} more", n - MAX_LISTED_PROBLEMS)?;
         }
         Ok(())
     }
@@ -147,11 +152,19 @@ fn parse_document(path: &Path, text: &str) -> Result<Project, ProjectError> {
 
 /// Reads the project file at `path` and checks it on its own (not against the mesh).
 pub fn read_project(path: &Path) -> Result<Project, ProjectError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ProjectError::Read {
-        path: path.to_owned(),
-        source,
-    })?;
+    let text = read_text(path)?;
     parse_project(path, &text)
+}
+
+/// Reads a project file: a regular file (not a FIFO or device) of at most
+/// [`crate::fileio::limits::PROJECT_BYTES`] bytes of UTF-8.
+fn read_text(path: &Path) -> Result<String, ProjectError> {
+    crate::fileio::read_regular_text(path, crate::fileio::limits::PROJECT_BYTES).map_err(|e| {
+        ProjectError::Read {
+            path: path.to_owned(),
+            source: e.into(),
+        }
+    })
 }
 
 /// The mesh file of a project stored at `project_path`.
@@ -175,10 +188,7 @@ pub struct LoadedProject {
 /// of the project on its own and against its mesh are reported together, so that one round of fixes
 /// suffices.
 pub fn load_project(path: &Path) -> Result<LoadedProject, ProjectError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ProjectError::Read {
-        path: path.to_owned(),
-        source,
-    })?;
+    let text = read_text(path)?;
     let project = parse_document(path, &text)?;
     let asset = match crate::mesh::import_gltf(&mesh_path(path, &project)) {
         Ok(asset) => asset,
@@ -208,65 +218,19 @@ pub fn check_against_mesh(
     invalid_unless_empty(path, validate(project, Some(asset)))
 }
 
-/// Saves `project` to `path` without ever leaving a broken file: the text goes to a temporary file in
-/// the same folder, is flushed to disk, the previous file is kept as `NAME.bak`, and the temporary file
-/// is renamed over `NAME` (atomic on one file system).
+/// Saves `project` to `path` without ever leaving a broken file: through
+/// [`crate::fileio::write_atomically`] (a random, exclusively created temporary file in the same folder,
+/// synced, renamed over `NAME`), keeping the previous file as `NAME.bak` ([`backup_path`]).
 pub fn save_project(project: &Project, path: &Path) -> Result<(), ProjectError> {
-    let text = project.to_json();
-    let temporary = write_temporary(path, &text)?;
-    replace_keeping_backup(&temporary, path)
-}
-
-/// The name of the temporary file a save of `path` writes first.
-pub fn temporary_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.saving"))
+    crate::fileio::write_atomically(path, project.to_json().as_bytes(), true).map_err(|source| {
+        ProjectError::Write {
+            path: path.to_owned(),
+            source,
+        }
+    })
 }
 
 /// The backup a save of `path` keeps of the previous file.
 pub fn backup_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!("{name}.bak"))
-}
-
-/// First half of a save: writes and syncs the temporary file (a crash after this leaves `path` as it was).
-pub fn write_temporary(path: &Path, text: impl AsRef<[u8]>) -> Result<PathBuf, ProjectError> {
-    let failed = |source| ProjectError::Write {
-        path: path.to_owned(),
-        source,
-    };
-    let temporary = temporary_path(path);
-    let mut file = std::fs::File::create(&temporary).map_err(failed)?;
-    file.write_all(text.as_ref()).map_err(failed)?;
-    file.sync_all().map_err(failed)?;
-    Ok(temporary)
-}
-
-/// Second half of a save: keeps the old file as `NAME.bak` and renames the temporary file into place.
-pub fn replace_keeping_backup(temporary: &Path, path: &Path) -> Result<(), ProjectError> {
-    let failed = |source| ProjectError::Write {
-        path: path.to_owned(),
-        source,
-    };
-    if path.exists() {
-        let backup = backup_path(path);
-        std::fs::copy(path, &backup).map_err(failed)?;
-        std::fs::File::open(&backup)
-            .and_then(|f| f.sync_all())
-            .map_err(failed)?;
-    }
-    std::fs::rename(temporary, path).map_err(failed)?;
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        // Persist the rename itself; not every platform can open a directory, so this is best effort.
-        if let Ok(d) = std::fs::File::open(dir) {
-            let _ = d.sync_all();
-        }
-    }
-    Ok(())
+    crate::fileio::backup_path(path)
 }

@@ -2,7 +2,7 @@
 
 use super::project::Project;
 use super::region::{ExtrapolationSetting, Region};
-use crate::interp::POSE_TOLERANCE;
+use crate::interp::{MAX_NORMALISED, POSE_TOLERANCE};
 use crate::mesh::MeshAsset;
 use std::collections::{BTreeMap, HashMap};
 use std::fmt;
@@ -22,8 +22,19 @@ impl fmt::Display for Problem {
     }
 }
 
-/// Every problem of `project`; with `asset`, also joints and shapes it does not have.
+/// Longest name (of a region, DOF, joint, pose, shape, or the mesh path) a project may hold, in bytes.
+/// Far above any real rig's names; a longer one is a problem naming the field, so that a hostile file
+/// cannot make every message and report repeat megabytes.
+pub const MAX_NAME_BYTES: usize = 1024;
+
+/// Every problem of `project`; with `asset`, also joints and shapes it does not have. A name longer
+/// than [`MAX_NAME_BYTES`] is reported alone (with every other such name), before anything that would
+/// quote it.
 pub fn validate(project: &Project, asset: Option<&MeshAsset>) -> Vec<Problem> {
+    let long = long_names(project);
+    if !long.is_empty() {
+        return long;
+    }
     let mut out = Vec::new();
     let mut problem = |at: String, message: String| out.push(Problem { at, message });
     if project.mesh.trim().is_empty() {
@@ -84,6 +95,60 @@ pub fn validate(project: &Project, asset: Option<&MeshAsset>) -> Vec<Problem> {
                     );
                 }
             }
+        }
+    }
+    out
+}
+
+/// Every name of `project` longer than [`MAX_NAME_BYTES`], as problems naming the field.
+fn long_names(project: &Project) -> Vec<Problem> {
+    let mut out = Vec::new();
+    let mut check = |at: &dyn Fn() -> String, what: &str, name: &str| {
+        if name.len() > MAX_NAME_BYTES {
+            out.push(Problem {
+                at: at(),
+                message: format!(
+                    "{what} of {} bytes; names have at most {MAX_NAME_BYTES}",
+                    name.len()
+                ),
+            });
+        }
+    };
+    check(&|| "mesh".into(), "a mesh path", &project.mesh);
+    for (r, region) in project.regions.iter().enumerate() {
+        check(&|| format!("regions[{r}].name"), "a name", &region.name);
+        for (d, dof) in region.dofs.iter().enumerate() {
+            check(
+                &|| format!("regions[{r}].dofs[{d}].name"),
+                "a name",
+                &dof.name,
+            );
+            check(
+                &|| format!("regions[{r}].dofs[{d}].joint"),
+                "a joint name",
+                &dof.joint,
+            );
+        }
+        for (p, pose) in region.poses.iter().enumerate() {
+            check(
+                &|| format!("regions[{r}].poses[{p}].name"),
+                "a name",
+                &pose.name,
+            );
+            if let Some(shape) = &pose.shape {
+                check(
+                    &|| format!("regions[{r}].poses[{p}].shape"),
+                    "a shape name",
+                    shape,
+                );
+            }
+        }
+        if let Some(rest) = &region.settings.rest_pose {
+            check(
+                &|| format!("regions[{r}].settings.rest_pose"),
+                "a pose name",
+                rest,
+            );
         }
     }
     out
@@ -189,34 +254,56 @@ fn validate_region(region: &Region, at: &str, problem: &mut impl FnMut(String, S
                 format!("{here}.values[{d}]"),
                 format!("{v} is not a finite number"),
             );
+        } else if let Some((d, v, (lo, hi))) = pose
+            .values
+            .iter()
+            .zip(super::evaluate::normalisation_ranges(region))
+            .enumerate()
+            .find_map(|(d, (&v, (lo, hi)))| {
+                let valid = lo.is_finite() && hi.is_finite() && lo < hi;
+                let u = (v - lo) / (hi - lo);
+                (valid && !(u.is_finite() && u.abs() <= MAX_NORMALISED)).then_some((d, v, (lo, hi)))
+            })
+        {
+            // The engine normalises by this range; past the limit its arithmetic would overflow.
+            problem(
+                format!("{here}.values[{d}]"),
+                format!(
+                    "{v} is more than {MAX_NORMALISED} range widths outside the DOF's range {lo}..{hi}"
+                ),
+            );
         }
     }
     // Duplicate poses, compared the way the engine normalises them (a broken range, reported above,
-    // counts as one unit wide).
+    // counts as one unit wide). Each pose is reported once, against the first pose it repeats, and is
+    // compared only with poses that repeat none before them: n copies of one pose give n - 1 problems
+    // and O(n) comparisons, not n (n - 1) / 2 of each.
     {
-        let enabled: Vec<usize> = (0..region.poses.len())
-            .filter(|&p| region.poses[p].enabled && region.poses[p].values.len() == n)
-            .collect();
-        for (i, &a) in enabled.iter().enumerate() {
-            for &b in &enabled[i + 1..] {
-                let same = region.dofs.iter().enumerate().all(|(d, dof)| {
-                    let w = if dof.max > dof.min {
-                        dof.max - dof.min
-                    } else {
-                        1.0
-                    };
-                    ((region.poses[a].values[d] - region.poses[b].values[d]) / w).abs()
-                        <= POSE_TOLERANCE
-                });
-                if same {
-                    problem(
-                        format!("{at}.poses[{b}].values"),
-                        format!(
-                            "pose \"{}\" is the same pose as \"{}\"",
-                            region.poses[b].name, region.poses[a].name
-                        ),
-                    );
-                }
+        let same = |a: usize, b: usize| {
+            region.dofs.iter().enumerate().all(|(d, dof)| {
+                let w = if dof.max > dof.min {
+                    dof.max - dof.min
+                } else {
+                    1.0
+                };
+                ((region.poses[a].values[d] - region.poses[b].values[d]) / w).abs()
+                    <= POSE_TOLERANCE
+            })
+        };
+        let mut distinct: Vec<usize> = Vec::new();
+        for b in 0..region.poses.len() {
+            if !(region.poses[b].enabled && region.poses[b].values.len() == n) {
+                continue;
+            }
+            match distinct.iter().copied().find(|&a| same(a, b)) {
+                Some(a) => problem(
+                    format!("{at}.poses[{b}].values"),
+                    format!(
+                        "pose \"{}\" is the same pose as \"{}\"",
+                        region.poses[b].name, region.poses[a].name
+                    ),
+                ),
+                None => distinct.push(b),
             }
         }
     }

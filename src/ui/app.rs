@@ -586,7 +586,7 @@ impl EditorApp {
         if self.doc.mesh_file.is_none() {
             let mesh = path.with_file_name("demo_arm.glb");
             if !mesh.exists()
-                && let Err(e) = std::fs::write(&mesh, DEMO_MESH_GLB)
+                && let Err(e) = crate::fileio::write_atomically(&mesh, DEMO_MESH_GLB, false)
             {
                 self.error(format!(
                     "{}: cannot write the demo mesh: {e}",

@@ -3,7 +3,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use posespace::demo::{DEMO_MESH_GLB, DEMO_PROJECT_JSON, demo_project};
-use posespace::rig::file::{backup_path, replace_keeping_backup, temporary_path, write_temporary};
+use posespace::rig::file::backup_path;
 use posespace::rig::{ProjectError, load_project, parse_project, read_project, save_project};
 use std::path::{Path, PathBuf};
 
@@ -38,22 +38,29 @@ fn saving_keeps_the_previous_file_and_an_interrupted_save_loses_nothing() {
         "previous kept as .bak"
     );
     assert_eq!(read_project(&path).unwrap(), project);
+    let temporaries = |dir: &Path| -> Vec<String> {
+        std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".saving"))
+            .collect()
+    };
+    let dir = path.parent().unwrap().to_owned();
     assert!(
-        !temporary_path(&path).exists(),
+        temporaries(&dir).is_empty(),
         "no temporary file left behind"
     );
-    // Interrupted: the temporary file is written but never renamed; the project on disk is untouched.
+    // Interrupted: a killed save leaves its temporary file (random name) and never renames it; the
+    // project on disk is untouched and a later save completes normally beside it.
+    let stale = dir.join(".arm.posespace.json.a1B2c3.saving");
     let mut changed = project.clone();
     changed.regions[0].poses.pop();
-    write_temporary(&path, changed.to_json()).unwrap();
+    std::fs::write(&stale, changed.to_json()).unwrap();
     assert_eq!(read_project(&path).unwrap(), project);
-    // A later save completes normally over the stale temporary file.
     save_project(&changed, &path).unwrap();
     assert_eq!(read_project(&path).unwrap(), changed);
-    // The second half on its own also works (what a save does after the first half).
-    write_temporary(&path, project.to_json()).unwrap();
-    replace_keeping_backup(&temporary_path(&path), &path).unwrap();
-    assert_eq!(read_project(&path).unwrap(), project);
+    // A fresh leftover may belong to a save in progress elsewhere: it is kept.
+    assert!(stale.exists());
 }
 
 fn parse(text: &str) -> Result<posespace::rig::Project, ProjectError> {

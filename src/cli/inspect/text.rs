@@ -331,13 +331,42 @@ fn table(out: &mut String, indent: usize, rows: &[Vec<String>]) {
             if c > 0 {
                 text.push_str("  ");
             }
+            // Padded by hand: `format!`'s width is a u16, so `{cell:<w$}` panics for a column of
+            // 65,535 characters or more.
+            let pad = w.saturating_sub(cell.chars().count());
             if c > 0 && cell.parse::<f64>().is_ok() {
-                let _ = write!(text, "{cell:>w$}");
+                text.extend(std::iter::repeat_n(' ', pad));
+                text.push_str(cell);
             } else {
-                let _ = write!(text, "{cell:<w$}");
+                text.push_str(cell);
+                text.extend(std::iter::repeat_n(' ', pad));
             }
         }
         out.push_str(text.trim_end());
         out.push('\n');
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_table_with_a_cell_of_70000_characters_is_laid_out_without_panicking() {
+        // Issue 13, case 1: `{cell:<w$}` panicked ("Formatting argument out of range") from 65,535 on.
+        let long = "n".repeat(70_000);
+        let rows = vec![
+            vec![long.clone(), "1.5".to_owned()],
+            vec!["short".to_owned(), "22.25".to_owned()],
+        ];
+        let mut out = String::new();
+        table(&mut out, 2, &rows);
+        let lines: Vec<&str> = out.lines().collect();
+        assert_eq!(lines.len(), 2);
+        assert_eq!(lines[0], format!("  {long}    1.5"));
+        assert_eq!(
+            lines[1],
+            format!("  short{}  22.25", " ".repeat(70_000 - 5))
+        );
     }
 }
