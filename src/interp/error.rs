@@ -91,6 +91,15 @@ pub enum BuildError {
     /// An extrapolation parameter is out of range (e.g. a fade radius that is not positive).
     #[error("bad extrapolation parameter: {0}")]
     BadExtrapolation(String),
+    /// Some samples are so nearly flat (a pose a denormal distance from the line or plane through
+    /// others) that the simplex they make cannot be inverted in floating point.
+    #[error(
+        "samples {samples:?} are so nearly flat that a pose between them cannot be located; move or remove one"
+    )]
+    Degenerate {
+        /// The samples of the flat simplex.
+        samples: Vec<usize>,
+    },
     /// The triangulation failed; this is a bug, reported instead of a panic.
     #[error("internal error while triangulating: {0}")]
     Internal(String),

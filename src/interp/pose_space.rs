@@ -206,6 +206,18 @@ impl PoseSpace {
                 TriangulationError::Internal(what) => BuildError::Internal(what.into()),
             })?;
             let affine = affine_maps(&working, k, &tri.simplices);
+            let map = k + k * k;
+            if let Some(bad) = affine
+                .chunks_exact(map)
+                .position(|m| !m.iter().all(|v| v.is_finite()))
+            {
+                let mut samples: Vec<usize> = tri.simplices[bad * (k + 1)..(bad + 1) * (k + 1)]
+                    .iter()
+                    .map(|&v| v as usize)
+                    .collect();
+                samples.sort_unstable();
+                return Err(BuildError::Degenerate { samples });
+            }
             let sub = symmetric_subdivision(&tri, &working, &affine);
             Some(Complex::new(&working, k, &tri, affine, sub))
         };
@@ -333,7 +345,11 @@ impl PoseSpace {
     /// Weights and location of a pose given in normalised coordinates (finite, `dim` values).
     pub fn evaluate_normalized(&self, u: &[f64], locator: &mut Locator) -> Evaluation {
         let mut pairs = Vec::with_capacity(2 * (self.rank() + 1));
-        let location = self.accumulate(u, locator, &mut |s, w| pairs.push((s as usize, w)));
+        let mut location = self.accumulate(u, locator, &mut |s, w| pairs.push((s as usize, w)));
+        if !is_partition(pairs.iter().map(|p| p.1)) {
+            pairs.clear();
+            location = self.nearest_sample(u, &mut |s, w| pairs.push((s as usize, w)));
+        }
         Evaluation {
             weights: Weights::from_pairs(pairs),
             location,
@@ -420,6 +436,10 @@ impl PoseSpace {
                     u[c] = (pose[c] - self.lower[c]) / self.width[c];
                 }
                 self.accumulate(&u[..self.dim], &mut locator, &mut |s, w| row.push((s, w)));
+                if !is_partition(row.iter().map(|p| p.1)) {
+                    row.clear();
+                    self.nearest_sample(&u[..self.dim], &mut |s, w| row.push((s, w)));
+                }
             }
             push_row(&mut row, out);
         }
@@ -480,6 +500,47 @@ impl PoseSpace {
             }
         }
         location
+    }
+
+    /// The safety net when the located weights are not a partition of unity (a far query against a
+    /// hull with slivers thinner than the rounding of its projection): the nearest sample pose alone,
+    /// faded to the rest pose in [`Extrapolation::Fade`] by its distance. Never reached for ordinary
+    /// inputs; keeps the promise that weights are in `[0, 1]` and sum to 1.
+    #[cold]
+    fn nearest_sample(&self, u: &[f64], emit: &mut impl FnMut(u32, f64)) -> Location {
+        let mut pulled = [0.0; MAX_DIM];
+        let (u, moved) = self.far.pull(u, &mut pulled);
+        let (nearest, squared) = (0..self.n_samples)
+            .map(|i| {
+                let d2: f64 = u
+                    .iter()
+                    .zip(self.normalized_sample(i))
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum();
+                (i, d2)
+            })
+            .fold(
+                (0, f64::INFINITY),
+                |best, x| if x.1 < best.1 { x } else { best },
+            );
+        let distance = squared.sqrt() + moved;
+        match (self.extrapolation, self.rest) {
+            (Extrapolation::Fade { radius }, Some(rest)) if distance > 0.0 => {
+                let t = (distance / radius).min(1.0);
+                let fade = if t.is_finite() {
+                    t * t * (3.0 - 2.0 * t)
+                } else {
+                    1.0
+                };
+                emit(nearest as u32, 1.0 - fade);
+                emit(rest as u32, fade);
+            }
+            _ => emit(nearest as u32, 1.0),
+        }
+        Location::Outside {
+            simplex: 0,
+            distance,
+        }
     }
 
     fn single(&self, u: &[f64], emit: &mut impl FnMut(u32, f64)) -> Location {
@@ -616,6 +677,18 @@ fn spread_landing(
             complex.spread(v, b, emit);
         }
     }
+}
+
+/// Whether `weights` are finite, in `[0, 1]` and sum to 1 (to 1e-9), as every evaluation promises.
+fn is_partition(weights: impl Iterator<Item = f64>) -> bool {
+    let mut total = 0.0;
+    for w in weights {
+        if !(w.is_finite() && (0.0..=1.0 + 1e-9).contains(&w)) {
+            return false;
+        }
+        total += w;
+    }
+    (total - 1.0).abs() <= 1e-9
 }
 
 fn push_row(row: &mut [(u32, f64)], out: &mut BatchWeights) {

@@ -113,6 +113,7 @@ struct Tally {
     accepted: u64,
     refused: u64,
     slowest: Duration,
+    slowest_input: Vec<u8>,
     peak_growth: u64,
     finds: Vec<String>,
 }
@@ -171,7 +172,10 @@ fn one_case(
     let result = worker.run(target.run, input);
     let took = start.elapsed();
     tally.cases += 1;
-    tally.slowest = tally.slowest.max(took);
+    if took > tally.slowest {
+        tally.slowest = took;
+        tally.slowest_input.clone_from(&kept);
+    }
     let growth = if measured {
         peak_memory().unwrap_or(0).saturating_sub(before)
     } else {
@@ -273,6 +277,11 @@ fn fuzz_every_target() {
             tally.finds.len()
         );
         assert!(tally.cases > 0);
+        // The slowest input, to look at (not a find unless over the case limit).
+        let dir = finds_dir(target.name);
+        if std::fs::create_dir_all(&dir).is_ok() {
+            let _ = std::fs::write(dir.join("slowest.bin"), &tally.slowest_input);
+        }
         finds.extend(tally.finds);
     }
     assert!(finds.is_empty(), "fuzz finds:\n{}", finds.join("\n"));

@@ -111,14 +111,45 @@ fn gltf(bytes: &[u8]) -> Outcome {
     }
 }
 
-/// What the importer promises about what it returns: indices in range, one entry per vertex.
+/// What the importer promises about what it returns (`import_gltf`'s documentation): indices below
+/// the vertex count, one entry per vertex in every attribute and morph target, finite floats, skin
+/// weights summing to 1, instances naming meshes and nodes that exist.
 fn check_asset(asset: &MeshAsset) {
-    for mesh in &asset.meshes {
-        let _ = &mesh.name;
+    for (m, mesh) in asset.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let n = primitive.positions.len();
+            let at = format!("mesh {m} primitive {p}");
+            assert!(
+                primitive.indices.iter().all(|&i| (i as usize) < n),
+                "{at}: an index past {n} vertices"
+            );
+            assert!(primitive.normals.len() == n, "{at}: normals");
+            assert!(
+                primitive.positions.iter().all(|v| v.is_finite()),
+                "{at}: a non-finite position"
+            );
+            for target in &primitive.targets {
+                assert_eq!(target.position_deltas.len(), n, "{at}: morph deltas");
+                assert!(target.position_deltas.iter().all(|v| v.is_finite()));
+            }
+            if let Some(skin) = &primitive.skin {
+                assert_eq!(skin.weights.len(), n, "{at}: skin weights");
+                for w in &skin.weights {
+                    let total: f32 = w.iter().sum();
+                    assert!(
+                        (total - 1.0).abs() < 1e-3,
+                        "{at}: skin weights sum to {total}"
+                    );
+                }
+            }
+        }
     }
-    let shapes = asset.shapes();
-    assert!(shapes.len() < 1 << 20, "{} shapes", shapes.len());
-    assert!(asset.name.len() <= 4096);
+    for instance in &asset.instances {
+        assert!(instance.mesh < asset.meshes.len() && instance.node < asset.nodes.len());
+        if let Some(skin) = instance.skin {
+            assert!(skin < asset.skins.len());
+        }
+    }
 }
 
 /// An error message must stay small whatever the input (no quadratic lists, no repeated megabytes).
@@ -181,8 +212,17 @@ fn project(bytes: &[u8]) -> Outcome {
 /// Bakes a few frames of a valid project (defaults, the DOF range corners, far outside) and checks
 /// every weight is finite and in `[0, 1]`.
 fn bake_project(project: &Project) {
-    let Ok(mut baker) = Baker::new(project) else {
-        return;
+    let mut baker = match Baker::new(project) {
+        Ok(baker) => baker,
+        Err(e) => {
+            // What validation accepts, the engine must build; an internal failure there means a
+            // check is missing (as for a pose value of 1e308, issue 13 case 6).
+            assert!(
+                !matches!(e.error, posespace::interp::BuildError::Internal(_)),
+                "a valid project failed inside the engine: {e}"
+            );
+            return;
+        }
     };
     let dofs: Vec<(f64, f64, f64)> = project
         .regions

@@ -137,3 +137,44 @@ fn ordinary_far_queries_clamp_to_the_nearest_hull_point() {
         assert!((top - 0.25).abs() < 1e-6, "{far}: {w:?}");
     }
 }
+
+#[test]
+fn a_sample_a_denormal_distance_from_an_edge_is_a_build_error() {
+    // Fuzz find (csv_samples): (0.5, 1e-320) makes a triangle that cannot be inverted; a query at
+    // that very sample answered all zeros.
+    let samples = [
+        vec![0.0, 0.0],
+        vec![1.0, 0.0],
+        vec![0.0, 1.0],
+        vec![1.0, 1.0],
+        vec![0.5, 1e-320],
+    ];
+    let err = PoseSpace::build(&samples, &BuildOptions::default()).unwrap_err();
+    assert!(
+        matches!(&err, posespace::interp::BuildError::Degenerate { samples } if samples.contains(&4)),
+        "{err}"
+    );
+}
+
+#[test]
+fn far_queries_against_a_hull_with_slivers_still_sum_to_one() {
+    // Fuzz find (csv_samples): one DOF spans 1e23, so the others' poses are 1e-21 apart in
+    // normalised space; a query at (-1e300, 3e17) answered all zeros in clamp mode.
+    let samples = [
+        vec![99999999999999999999999.0, 0.0],
+        vec![90.0, 0.0],
+        vec![0.0, 90.0],
+        vec![0.0, -90.0],
+    ];
+    for mode in [Extrapolation::Clamp, Extrapolation::Fade { radius: 0.3 }] {
+        let options = BuildOptions {
+            extrapolation: mode,
+            rest: Some(0),
+            ..BuildOptions::default()
+        };
+        let space = PoseSpace::build(&samples, &options).unwrap();
+        for q in [[-1e300, 3e17], [1e18, 1e18], [0.0, -1.0], [-1e300, -1e300]] {
+            assert_partition(&space, &q, mode.name());
+        }
+    }
+}
