@@ -39,6 +39,20 @@ pub enum BuildError {
         /// The value.
         value: f64,
     },
+    /// A sample lies so far outside its normalisation range that the arithmetic would overflow.
+    #[error(
+        "sample {sample}, DOF {dof}: value {value} is more than {limit} range widths outside the DOF's range"
+    )]
+    OutOfRange {
+        /// Index of the sample.
+        sample: usize,
+        /// Index of the DOF.
+        dof: usize,
+        /// The value.
+        value: f64,
+        /// The limit, in range widths ([`super::MAX_NORMALISED`]).
+        limit: f64,
+    },
     /// Two samples are the same pose (equal after normalisation, within the tolerance).
     #[error("samples {first} and {second} are the same pose")]
     DuplicatePoses {
@@ -77,6 +91,15 @@ pub enum BuildError {
     /// An extrapolation parameter is out of range (e.g. a fade radius that is not positive).
     #[error("bad extrapolation parameter: {0}")]
     BadExtrapolation(String),
+    /// Some samples are so nearly flat (a pose a denormal distance from the line or plane through
+    /// others) that the simplex they make cannot be inverted in floating point.
+    #[error(
+        "samples {samples:?} are so nearly flat that a pose between them cannot be located; move or remove one"
+    )]
+    Degenerate {
+        /// The samples of the flat simplex.
+        samples: Vec<usize>,
+    },
     /// The triangulation failed; this is a bug, reported instead of a panic.
     #[error("internal error while triangulating: {0}")]
     Internal(String),

@@ -15,6 +15,67 @@ pub const MAX_DOFS: usize = MAX_DIM;
 /// Normalised distance below which two poses are the same, and a direction counts as flat.
 pub const POSE_TOLERANCE: f64 = 1e-9;
 
+/// Largest magnitude of a sample's normalised coordinate (its distance from the normalisation range's
+/// low end, in range widths). Past it the triangulation's arithmetic would overflow (a pose value of
+/// 1e308 over a range of 145); [`PoseSpace::build`] refuses such samples with
+/// [`BuildError::OutOfRange`].
+pub const MAX_NORMALISED: f64 = 1e6;
+
+/// How far (as a multiple of the samples' own extent, at least 1) a query's coordinate may lie from
+/// the samples' centre before it is clamped there. Every ordinary query is nearer and is evaluated
+/// exactly as given; a query of 1e300 would otherwise lose all precision in the nearest-hull-point
+/// arithmetic (weights of 0 or NaN).
+const FAR_QUERY: f64 = 1e6;
+
+/// The box far queries are clamped to: the centre of the samples' bounding box and the half-width,
+/// in every coordinate, beyond which a coordinate counts as far.
+#[derive(Clone, Debug)]
+struct FarQueries {
+    centre: Vec<f64>,
+    limit: f64,
+}
+
+impl FarQueries {
+    fn new(normalized: &[f64], dim: usize) -> Self {
+        let mut lo = vec![f64::INFINITY; dim];
+        let mut hi = vec![f64::NEG_INFINITY; dim];
+        for p in normalized.chunks_exact(dim) {
+            for c in 0..dim {
+                lo[c] = lo[c].min(p[c]);
+                hi[c] = hi[c].max(p[c]);
+            }
+        }
+        let centre: Vec<f64> = lo.iter().zip(&hi).map(|(l, h)| 0.5 * (l + h)).collect();
+        let extent = lo.iter().zip(&hi).map(|(l, h)| h - l).fold(0.0, f64::max);
+        Self {
+            centre,
+            limit: FAR_QUERY * extent.max(1.0),
+        }
+    }
+
+    /// `u` itself when it is near; otherwise `u` with each far coordinate clamped to the box (written
+    /// to `pulled`), and how far it moved (0 when near). Near coordinates are kept as they are, so the
+    /// nearest hull point of the clamped query is that of `u` to within `extent / limit`; the distance
+    /// to the hull is about the clamped one plus the move.
+    fn pull<'a>(&self, u: &'a [f64], pulled: &'a mut [f64; MAX_DIM]) -> (&'a [f64], f64) {
+        let far = u
+            .iter()
+            .zip(&self.centre)
+            .any(|(a, c)| (a - c).abs() > self.limit);
+        if !far {
+            return (u, 0.0);
+        }
+        let dim = u.len();
+        let mut moved = 0.0f64;
+        for c in 0..dim {
+            let (lo, hi) = (self.centre[c] - self.limit, self.centre[c] + self.limit);
+            pulled[c] = u[c].clamp(lo, hi);
+            moved = moved.hypot(u[c] - pulled[c]);
+        }
+        (&pulled[..dim], moved)
+    }
+}
+
 /// The triangulated pose space of one body region: its samples, their Delaunay triangulation (split
 /// symmetrically where co-spherical) and everything a query needs.
 ///
@@ -27,6 +88,7 @@ pub struct PoseSpace {
     lower: Vec<f64>,
     width: Vec<f64>,
     normalized: Vec<f64>,
+    far: FarQueries,
     frame: AffineFrame,
     complex: Option<Complex>,
     extrapolation: Extrapolation,
@@ -111,7 +173,19 @@ impl PoseSpace {
                 normalized.push((v - lower[c]) / width[c]);
             }
         }
+        if let Some(at) = normalized
+            .iter()
+            .position(|u| !(u.is_finite() && u.abs() <= MAX_NORMALISED))
+        {
+            return Err(BuildError::OutOfRange {
+                sample: at / dim,
+                dof: at % dim,
+                value: samples[at / dim].as_ref()[at % dim],
+                limit: MAX_NORMALISED,
+            });
+        }
         find_duplicate(&normalized, dim)?;
+        let far = FarQueries::new(&normalized, dim);
         let frame = AffineFrame::fit(&normalized, dim, POSE_TOLERANCE);
         let k = frame.rank();
         let complex = if k == 0 {
@@ -132,6 +206,18 @@ impl PoseSpace {
                 TriangulationError::Internal(what) => BuildError::Internal(what.into()),
             })?;
             let affine = affine_maps(&working, k, &tri.simplices);
+            let map = k + k * k;
+            if let Some(bad) = affine
+                .chunks_exact(map)
+                .position(|m| !m.iter().all(|v| v.is_finite()))
+            {
+                let mut samples: Vec<usize> = tri.simplices[bad * (k + 1)..(bad + 1) * (k + 1)]
+                    .iter()
+                    .map(|&v| v as usize)
+                    .collect();
+                samples.sort_unstable();
+                return Err(BuildError::Degenerate { samples });
+            }
             let sub = symmetric_subdivision(&tri, &working, &affine);
             Some(Complex::new(&working, k, &tri, affine, sub))
         };
@@ -141,6 +227,7 @@ impl PoseSpace {
             lower,
             width,
             normalized,
+            far,
             frame,
             complex,
             extrapolation: options.extrapolation,
@@ -258,7 +345,11 @@ impl PoseSpace {
     /// Weights and location of a pose given in normalised coordinates (finite, `dim` values).
     pub fn evaluate_normalized(&self, u: &[f64], locator: &mut Locator) -> Evaluation {
         let mut pairs = Vec::with_capacity(2 * (self.rank() + 1));
-        let location = self.accumulate(u, locator, &mut |s, w| pairs.push((s as usize, w)));
+        let mut location = self.accumulate(u, locator, &mut |s, w| pairs.push((s as usize, w)));
+        if !is_partition(pairs.iter().map(|p| p.1)) {
+            pairs.clear();
+            location = self.nearest_sample(u, &mut |s, w| pairs.push((s as usize, w)));
+        }
         Evaluation {
             weights: Weights::from_pairs(pairs),
             location,
@@ -273,10 +364,12 @@ impl PoseSpace {
             return Location::Single;
         };
         let k = complex.dim;
+        let mut pulled = [0.0; MAX_DIM];
+        let (u, moved) = self.far.pull(u, &mut pulled);
         let mut z = [0.0; MAX_DIM];
         let off_subspace = self.frame.project(u, &mut z[..k]).sqrt();
         let landing = complex.locate(&z[..k], locator);
-        let distance = off_subspace.hypot(landing.outside.map_or(0.0, |(_, d)| d));
+        let distance = off_subspace.hypot(landing.outside.map_or(0.0, |(_, d)| d)) + moved;
         if distance <= POSE_TOLERANCE {
             Location::Inside {
                 simplex: landing.simplex as usize,
@@ -343,6 +436,10 @@ impl PoseSpace {
                     u[c] = (pose[c] - self.lower[c]) / self.width[c];
                 }
                 self.accumulate(&u[..self.dim], &mut locator, &mut |s, w| row.push((s, w)));
+                if !is_partition(row.iter().map(|p| p.1)) {
+                    row.clear();
+                    self.nearest_sample(&u[..self.dim], &mut |s, w| row.push((s, w)));
+                }
             }
             push_row(&mut row, out);
         }
@@ -360,11 +457,16 @@ impl PoseSpace {
             return self.single(u, emit);
         };
         let k = complex.dim;
+        // A query far outside is clamped to a box a million times the samples' size first (its
+        // nearest hull point barely moves, and the arithmetic stays exact enough for the weights to
+        // sum to 1); the distance the clamp moved it is added back.
+        let mut pulled = [0.0; MAX_DIM];
+        let (u, moved) = self.far.pull(u, &mut pulled);
         let mut z = [0.0; MAX_DIM];
         let off_subspace = self.frame.project(u, &mut z[..k]).sqrt();
         let mut landing = complex.locate(&z[..k], locator);
         let in_subspace_distance = landing.outside.map_or(0.0, |(_, d)| d);
-        let distance = off_subspace.hypot(in_subspace_distance);
+        let distance = off_subspace.hypot(in_subspace_distance) + moved;
         if distance <= POSE_TOLERANCE {
             spread_landing(complex, &landing, 1.0, emit);
             return Location::Inside {
@@ -400,13 +502,56 @@ impl PoseSpace {
         location
     }
 
+    /// The safety net when the located weights are not a partition of unity (a far query against a
+    /// hull with slivers thinner than the rounding of its projection): the nearest sample pose alone,
+    /// faded to the rest pose in [`Extrapolation::Fade`] by its distance. Never reached for ordinary
+    /// inputs; keeps the promise that weights are in `[0, 1]` and sum to 1.
+    #[cold]
+    fn nearest_sample(&self, u: &[f64], emit: &mut impl FnMut(u32, f64)) -> Location {
+        let mut pulled = [0.0; MAX_DIM];
+        let (u, moved) = self.far.pull(u, &mut pulled);
+        let (nearest, squared) = (0..self.n_samples)
+            .map(|i| {
+                let d2: f64 = u
+                    .iter()
+                    .zip(self.normalized_sample(i))
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum();
+                (i, d2)
+            })
+            .fold(
+                (0, f64::INFINITY),
+                |best, x| if x.1 < best.1 { x } else { best },
+            );
+        let distance = squared.sqrt() + moved;
+        match (self.extrapolation, self.rest) {
+            (Extrapolation::Fade { radius }, Some(rest)) if distance > 0.0 => {
+                let t = (distance / radius).min(1.0);
+                let fade = if t.is_finite() {
+                    t * t * (3.0 - 2.0 * t)
+                } else {
+                    1.0
+                };
+                emit(nearest as u32, 1.0 - fade);
+                emit(rest as u32, fade);
+            }
+            _ => emit(nearest as u32, 1.0),
+        }
+        Location::Outside {
+            simplex: 0,
+            distance,
+        }
+    }
+
     fn single(&self, u: &[f64], emit: &mut impl FnMut(u32, f64)) -> Location {
-        let distance = u
-            .iter()
-            .zip(self.normalized_sample(0))
-            .map(|(a, b)| (a - b).powi(2))
-            .sum::<f64>()
-            .sqrt();
+        let mut pulled = [0.0; MAX_DIM];
+        let (u, moved) = self.far.pull(u, &mut pulled);
+        let distance = moved
+            + u.iter()
+                .zip(self.normalized_sample(0))
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt();
         match self.extrapolation {
             Extrapolation::Fade { radius } if distance > 0.0 => {
                 let t = (distance / radius).min(1.0);
@@ -532,6 +677,18 @@ fn spread_landing(
             complex.spread(v, b, emit);
         }
     }
+}
+
+/// Whether `weights` are finite, in `[0, 1]` and sum to 1 (to 1e-9), as every evaluation promises.
+fn is_partition(weights: impl Iterator<Item = f64>) -> bool {
+    let mut total = 0.0;
+    for w in weights {
+        if !(w.is_finite() && (0.0..=1.0 + 1e-9).contains(&w)) {
+            return false;
+        }
+        total += w;
+    }
+    (total - 1.0).abs() <= 1e-9
 }
 
 fn push_row(row: &mut [(u32, f64)], out: &mut BatchWeights) {

@@ -8,6 +8,7 @@ mod cli_support;
 
 mod bake;
 mod export;
+mod hostile;
 mod inspect;
 mod mirror;
 mod render;

@@ -7,6 +7,8 @@ mod against_scipy;
 mod against_spade;
 mod bench_inputs;
 mod cases;
+mod far_queries;
 mod layering;
+mod on_at_once;
 mod properties;
 mod rbf;
