@@ -54,7 +54,10 @@ pub(crate) fn symmetric_subdivision(
         memo: FxHashMap::default(),
     };
     let mut out = Subdivision::default();
-    for group in groups {
+    out.simplices.reserve(tri.simplices.len());
+    out.cell_of_simplex.reserve(tri.len());
+    out.cells.reserve(groups.offsets.len() - 1);
+    for group in groups.iter() {
         let cell_id = out.cells.len() as u32;
         let mut cell_vertices: Vec<u32> = group
             .iter()
@@ -125,7 +128,7 @@ fn circumspheres(tri: &Triangulation, points: &[f64], affine: &[f64]) -> (Vec<f6
 }
 
 /// Groups the simplices of `tri` into Delaunay cells: neighbours whose vertices are co-spherical.
-fn cospherical_groups(tri: &Triangulation, points: &[f64], affine: &[f64]) -> Vec<Vec<u32>> {
+fn cospherical_groups(tri: &Triangulation, points: &[f64], affine: &[f64]) -> Groups {
     let k = tri.dim;
     let mut parent: Vec<u32> = (0..tri.len() as u32).collect();
     fn find(parent: &mut [u32], mut x: u32) -> u32 {
@@ -174,17 +177,46 @@ fn cospherical_groups(tri: &Triangulation, points: &[f64], affine: &[f64]) -> Ve
             }
         }
     }
-    let mut groups: Vec<Vec<u32>> = Vec::new();
+    // Groups numbered in order of their first simplex, members in increasing order, all in one array
+    // (a counting sort; a `Vec` per group cost an allocation per simplex).
     let mut slot = vec![NONE; tri.len()];
+    let mut group_of = vec![0u32; tri.len()];
+    let mut sizes: Vec<u32> = Vec::new();
     for s in 0..tri.len() as u32 {
         let r = find(&mut parent, s) as usize;
         if slot[r] == NONE {
-            slot[r] = groups.len() as u32;
-            groups.push(Vec::new());
+            slot[r] = sizes.len() as u32;
+            sizes.push(0);
         }
-        groups[slot[r] as usize].push(s);
+        group_of[s as usize] = slot[r];
+        sizes[slot[r] as usize] += 1;
     }
-    groups
+    let mut offsets = Vec::with_capacity(sizes.len() + 1);
+    offsets.push(0u32);
+    for &size in &sizes {
+        offsets.push(offsets[offsets.len() - 1] + size);
+    }
+    let mut fill: Vec<u32> = offsets[..sizes.len()].to_vec();
+    let mut members = vec![0u32; tri.len()];
+    for (s, &g) in group_of.iter().enumerate() {
+        members[fill[g as usize] as usize] = s as u32;
+        fill[g as usize] += 1;
+    }
+    Groups { members, offsets }
+}
+
+/// Simplex indices grouped by Delaunay cell: group `g` is `members[offsets[g]..offsets[g + 1]]`.
+struct Groups {
+    members: Vec<u32>,
+    offsets: Vec<u32>,
+}
+
+impl Groups {
+    fn iter(&self) -> impl Iterator<Item = &[u32]> {
+        self.offsets
+            .windows(2)
+            .map(|w| &self.members[w[0] as usize..w[1] as usize])
+    }
 }
 
 /// `|det [y_i - q, |y_i - q|^2]| / prod_i |row_i|`: zero exactly when `q` is on the circumsphere.

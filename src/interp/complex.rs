@@ -4,6 +4,7 @@
 use super::cells::{Subdivision, determinant};
 use super::delaunay::{NONE, Triangulation};
 use super::grid::StartGrid;
+use super::locate::MAX_DIM;
 use rustc_hash::FxHashMap;
 
 /// The triangulated pose space in its working coordinates (normalised, reduced to the affine rank).
@@ -59,6 +60,17 @@ pub(crate) struct Hull {
     pub vertex_facet: Vec<u32>,
 }
 
+/// Each simplex of `tri` as a cell: its vertex ids, sorted.
+fn sorted_simplices(tri: &Triangulation) -> Vec<Vec<u32>> {
+    (0..tri.len())
+        .map(|s| {
+            let mut c = tri.simplex(s).to_vec();
+            c.sort_unstable();
+            c
+        })
+        .collect()
+}
+
 /// Why the symmetric subdivision was rejected (the plain triangulation is used instead).
 #[derive(Debug)]
 struct Inconsistent;
@@ -76,12 +88,13 @@ impl Complex {
     ) -> Self {
         let n_samples = points.len() / dim;
         if sub.virtual_members.is_empty() {
-            // No co-spherical cell: the triangulation is already the answer, adjacency included.
-            let cells = (0..tri.len()).map(|s| {
-                let mut c = tri.simplex(s).to_vec();
-                c.sort_unstable();
-                c
-            });
+            // No co-spherical cell: the triangulation is already the answer, adjacency included, and
+            // every cell is one simplex, in order (a merged cell would have been split from a centroid).
+            let cells = if sub.cells.len() == tri.len() {
+                sub.cells
+            } else {
+                sorted_simplices(tri)
+            };
             return Self::assemble(
                 points.to_vec(),
                 n_samples,
@@ -90,7 +103,7 @@ impl Complex {
                 tri.simplices.clone(),
                 tri.neighbors.clone(),
                 (0..tri.len() as u32).collect(),
-                cells.collect(),
+                cells,
                 true,
                 Some(tri_affine),
             );
@@ -122,11 +135,7 @@ impl Complex {
                 )
             }
             _ => {
-                let cells = (0..tri.len()).map(|s| {
-                    let mut c = tri.simplex(s).to_vec();
-                    c.sort_unstable();
-                    c
-                });
+                let cells = sorted_simplices(tri);
                 Self::assemble(
                     points.to_vec(),
                     n_samples,
@@ -135,7 +144,7 @@ impl Complex {
                     tri.simplices.clone(),
                     tri.neighbors.clone(),
                     (0..tri.len() as u32).collect(),
-                    cells.collect(),
+                    cells,
                     false,
                     Some(tri_affine),
                 )
@@ -316,18 +325,25 @@ impl Complex {
         hull.samples = samples;
         // Ridge adjacency between hull facets.
         hull.ridge_neighbors = vec![NONE; hull.facets.len() * w];
-        let mut open: FxHashMap<Vec<u32>, (u32, u32)> = FxHashMap::default();
+        // A ridge has `k - 1 <= MAX_DIM - 1` vertices: a fixed-size key (padded with `NONE`) needs no
+        // allocation per ridge.
+        let mut open: FxHashMap<[u32; MAX_DIM - 1], (u32, u32)> = FxHashMap::default();
+        open.reserve(hull.facets.len() * k / 2);
         for (f, &(s, slot)) in hull.facets.iter().enumerate() {
             let verts = self.simplex(s as usize);
             for j in 0..w {
                 if j == slot as usize {
                     continue;
                 }
-                let mut ridge: Vec<u32> = (0..w)
-                    .filter(|&i| i != j && i != slot as usize)
-                    .map(|i| verts[i])
-                    .collect();
-                ridge.sort_unstable();
+                let mut ridge = [NONE; MAX_DIM - 1];
+                let mut len = 0;
+                for (i, &v) in verts.iter().enumerate() {
+                    if i != j && i != slot as usize {
+                        ridge[len] = v;
+                        len += 1;
+                    }
+                }
+                ridge[..len].sort_unstable();
                 if let Some((g, gj)) = open.remove(&ridge) {
                     hull.ridge_neighbors[f * w + j] = g;
                     hull.ridge_neighbors[g as usize * w + gj as usize] = f as u32;

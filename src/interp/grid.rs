@@ -54,22 +54,40 @@ impl StartGrid {
             }
         }
         // An empty cell takes the simplex of the nearest filled cell (a breadth-first fill from all the
-        // filled cells at once, through the cells' axis neighbours).
-        let mut queue: std::collections::VecDeque<usize> =
-            (0..count).filter(|&i| cells[i] != EMPTY).collect();
-        while let Some(i) = queue.pop_front() {
+        // filled cells at once, through the cells' axis neighbours). The cells' grid coordinates are
+        // counted up once, so the fill needs no division per cell and axis.
+        let mut digits = vec![0u8; count * dim];
+        let mut odometer = vec![0usize; dim];
+        for i in 0..count {
+            for c in 0..dim {
+                digits[i * dim + c] = odometer[c] as u8;
+            }
+            for digit in odometer.iter_mut() {
+                *digit += 1;
+                if *digit < side {
+                    break;
+                }
+                *digit = 0;
+            }
+        }
+        let mut queue: Vec<u32> = (0..count as u32)
+            .filter(|&i| cells[i as usize] != EMPTY)
+            .collect();
+        queue.reserve(count - queue.len());
+        let mut head = 0;
+        while let Some(&next) = queue.get(head) {
+            head += 1;
+            let i = next as usize;
             let mut stride = 1usize;
-            for _ in 0..dim {
-                let along = (i / stride) % side;
-                let neighbours = [
-                    (along > 0).then(|| i - stride),
-                    (along + 1 < side).then(|| i + stride),
-                ];
-                for n in neighbours.into_iter().flatten() {
-                    if cells[n] == EMPTY {
-                        cells[n] = cells[i];
-                        queue.push_back(n);
-                    }
+            for c in 0..dim {
+                let along = digits[i * dim + c] as usize;
+                if along > 0 && cells[i - stride] == EMPTY {
+                    cells[i - stride] = cells[i];
+                    queue.push((i - stride) as u32);
+                }
+                if along + 1 < side && cells[i + stride] == EMPTY {
+                    cells[i + stride] = cells[i];
+                    queue.push((i + stride) as u32);
                 }
                 stride *= side;
             }

@@ -251,8 +251,11 @@ impl PoseSpace {
         if let Some((dof, &value)) = pose.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(QueryError::NonFinite { dof, value });
         }
-        let u = self.normalize(pose);
-        Ok(self.evaluate_normalized(&u, locator))
+        let mut u = [0.0; MAX_DOFS];
+        for (c, v) in pose.iter().enumerate() {
+            u[c] = (v - self.lower[c]) / self.width[c];
+        }
+        Ok(self.evaluate_normalized(&u[..self.dim], locator))
     }
 
     /// Weights and location of a pose given in normalised coordinates (finite, `dim` values).

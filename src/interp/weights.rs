@@ -11,13 +11,19 @@ impl Weights {
     /// Builds weights from unsorted pairs that may repeat samples: merges, drops zeros, renormalises.
     pub(crate) fn from_pairs(mut pairs: Vec<(usize, f64)>) -> Self {
         pairs.sort_unstable_by_key(|p| p.0);
-        let mut entries: Vec<(usize, f64)> = Vec::with_capacity(pairs.len());
-        for (s, w) in pairs {
-            match entries.last_mut() {
-                Some(last) if last.0 == s => last.1 += w,
-                _ => entries.push((s, w)),
+        // Merged in place (a dragged pose is evaluated every frame: one allocation, not two).
+        let mut len = 0;
+        for i in 0..pairs.len() {
+            let (s, w) = pairs[i];
+            if len > 0 && pairs[len - 1].0 == s {
+                pairs[len - 1].1 += w;
+            } else {
+                pairs[len] = (s, w);
+                len += 1;
             }
         }
+        pairs.truncate(len);
+        let mut entries = pairs;
         entries.retain(|e| e.1 > 0.0);
         let total: f64 = entries.iter().map(|e| e.1).sum();
         if total > 0.0 {
