@@ -123,3 +123,43 @@ impl StartGrid {
         }
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    /// The grid coordinates of flat cell `i`.
+    fn coords(i: usize, side: usize, dim: usize) -> Vec<usize> {
+        (0..dim).map(|c| (i / side.pow(c as u32)) % side).collect()
+    }
+
+    #[test]
+    fn every_cell_takes_a_simplex_of_a_nearest_filled_cell() {
+        // Three "simplices" with centroids in three corners-ish cells of a 3-D grid; every other cell
+        // must take one whose cell is nearest in grid steps (the breadth-first fill's distance).
+        let centroids = [[0.05, 0.05, 0.05], [0.95, 0.5, 0.1], [0.4, 0.9, 0.95]];
+        let grid = StartGrid::build(&[0.0; 3], &[1.0; 3], 7 * 7 * 7, 3, |s, out| {
+            out.copy_from_slice(&centroids[s])
+        });
+        let side = grid.side;
+        assert!(side >= 4, "side {side}");
+        let filled: Vec<usize> = centroids.iter().map(|c| grid.cell_of(c)).collect();
+        let steps = |a: usize, b: usize| -> usize {
+            coords(a, side, 3)
+                .iter()
+                .zip(coords(b, side, 3))
+                .map(|(x, y)| x.abs_diff(y))
+                .sum()
+        };
+        for i in 0..grid.cells.len() {
+            let s = grid.cells[i];
+            assert!(s < 3, "cell {i} left empty");
+            let nearest = filled.iter().map(|&f| steps(i, f)).min().unwrap();
+            assert_eq!(steps(i, filled[s as usize]), nearest, "cell {i}");
+        }
+        for (s, c) in centroids.iter().enumerate() {
+            assert_eq!(grid.start(c), s as u32);
+        }
+    }
+}
