@@ -54,22 +54,40 @@ impl StartGrid {
             }
         }
         // An empty cell takes the simplex of the nearest filled cell (a breadth-first fill from all the
-        // filled cells at once, through the cells' axis neighbours).
-        let mut queue: std::collections::VecDeque<usize> =
-            (0..count).filter(|&i| cells[i] != EMPTY).collect();
-        while let Some(i) = queue.pop_front() {
+        // filled cells at once, through the cells' axis neighbours). The cells' grid coordinates are
+        // counted up once, so the fill needs no division per cell and axis.
+        let mut digits = vec![0u8; count * dim];
+        let mut odometer = vec![0usize; dim];
+        for i in 0..count {
+            for c in 0..dim {
+                digits[i * dim + c] = odometer[c] as u8;
+            }
+            for digit in odometer.iter_mut() {
+                *digit += 1;
+                if *digit < side {
+                    break;
+                }
+                *digit = 0;
+            }
+        }
+        let mut queue: Vec<u32> = (0..count as u32)
+            .filter(|&i| cells[i as usize] != EMPTY)
+            .collect();
+        queue.reserve(count - queue.len());
+        let mut head = 0;
+        while let Some(&next) = queue.get(head) {
+            head += 1;
+            let i = next as usize;
             let mut stride = 1usize;
-            for _ in 0..dim {
-                let along = (i / stride) % side;
-                let neighbours = [
-                    (along > 0).then(|| i - stride),
-                    (along + 1 < side).then(|| i + stride),
-                ];
-                for n in neighbours.into_iter().flatten() {
-                    if cells[n] == EMPTY {
-                        cells[n] = cells[i];
-                        queue.push_back(n);
-                    }
+            for c in 0..dim {
+                let along = digits[i * dim + c] as usize;
+                if along > 0 && cells[i - stride] == EMPTY {
+                    cells[i - stride] = cells[i];
+                    queue.push((i - stride) as u32);
+                }
+                if along + 1 < side && cells[i + stride] == EMPTY {
+                    cells[i + stride] = cells[i];
+                    queue.push((i + stride) as u32);
                 }
                 stride *= side;
             }
@@ -102,6 +120,46 @@ impl StartGrid {
         match self.cells.get(self.cell_of(z)) {
             Some(&s) if s != EMPTY => s,
             _ => 0,
+        }
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    /// The grid coordinates of flat cell `i`.
+    fn coords(i: usize, side: usize, dim: usize) -> Vec<usize> {
+        (0..dim).map(|c| (i / side.pow(c as u32)) % side).collect()
+    }
+
+    #[test]
+    fn every_cell_takes_a_simplex_of_a_nearest_filled_cell() {
+        // Three "simplices" with centroids in three corners-ish cells of a 3-D grid; every other cell
+        // must take one whose cell is nearest in grid steps (the breadth-first fill's distance).
+        let centroids = [[0.05, 0.05, 0.05], [0.95, 0.5, 0.1], [0.4, 0.9, 0.95]];
+        let grid = StartGrid::build(&[0.0; 3], &[1.0; 3], 7 * 7 * 7, 3, |s, out| {
+            out.copy_from_slice(&centroids[s])
+        });
+        let side = grid.side;
+        assert!(side >= 4, "side {side}");
+        let filled: Vec<usize> = centroids.iter().map(|c| grid.cell_of(c)).collect();
+        let steps = |a: usize, b: usize| -> usize {
+            coords(a, side, 3)
+                .iter()
+                .zip(coords(b, side, 3))
+                .map(|(x, y)| x.abs_diff(y))
+                .sum()
+        };
+        for i in 0..grid.cells.len() {
+            let s = grid.cells[i];
+            assert!(s < 3, "cell {i} left empty");
+            let nearest = filled.iter().map(|&f| steps(i, f)).min().unwrap();
+            assert_eq!(steps(i, filled[s as usize]), nearest, "cell {i}");
+        }
+        for (s, c) in centroids.iter().enumerate() {
+            assert_eq!(grid.start(c), s as u32);
         }
     }
 }
