@@ -121,14 +121,14 @@ fn frames(c: &mut Criterion) {
                 // A slider drag: a new value of the first DOF every frame.
                 t += 0.05;
                 let value = 40.0 * t.sin();
-                harness.state_mut().set_value(0, 0, value);
+                harness.state_mut().doc.set_value(0, 0, value);
                 harness.step();
             })
         });
         let app = harness.state();
         println!(
             "{name}: last frame: interpolation {:.3} ms, draw {:.1} ms",
-            app.eval_ms, app.viewport.gpu_ms
+            app.derived.eval_ms, app.views.viewport.gpu_ms
         );
     }
     group.finish();

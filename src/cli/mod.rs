@@ -138,6 +138,7 @@ fn run_editor(cli: &Cli) -> Result<(), CliError> {
         pose: cli.pose.clone(),
         failed: failed.clone(),
         config_dir: None,
+        ..crate::ui::EditorOptions::default()
     };
     crate::ui::run(options).map_err(CliError::internal)?;
     if failed.load(std::sync::atomic::Ordering::SeqCst) {

@@ -1,28 +1,31 @@
-//! The editor application: its state, the edits it makes to the project, and the frame loop.
+//! The editor application: the document, what is derived from it and the views; the frame loop that
+//! lets the panels read them and push commands, which [`EditorApp::apply`] carries out in one place.
 
 use super::autosave;
+use super::command::{Command, Commands, FilePurpose, Pending};
 use super::config::{recent_files, remember_recent};
+use super::derived::Derived;
 use super::document::{Document, absolute};
-use super::history::History;
-use super::jobs::{CoverageReport, DialogPurpose, JobDone, Jobs, file_dialog};
-use super::modals::Modal;
-use super::pose_space::{
-    PoseSpaceAction, PoseSpaceInput, PoseSpaceView, pose_space_view_ui, weight_curves_ui,
-};
+use super::file_browser::FileBrowser;
+use super::jobs::{JobDone, Jobs, NativeAnswer, NativeDialogFn, file_dialog};
+use super::menu::{MenuInfo, menu_bar_ui};
+use super::messages::messages_ui;
+use super::modals::{Modal, modal_ui};
+use super::pose_space_panel::pose_space_panel_ui;
+use super::regions::regions_ui;
+use super::shortcuts::{collect_shortcuts, help_window};
+use super::status::{StatusInfo, status_bar_ui};
 use super::viewport::Viewport;
+use super::views::Views;
+use super::weights::weights_ui;
 use crate::demo::{DEMO_MESH_GLB, demo_project};
-use crate::interp::Evaluation;
-use crate::mesh::{MeshAsset, ScenePose};
-use crate::rig::{PoseDriver, Project, linked_dofs, load_project, save_project};
+use crate::mesh::MeshAsset;
+use crate::rig::{PoseDriver, Project, load_project, save_project};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Receiver;
 use std::time::Instant;
-
-/// Pose spaces with at most this many poses (over all regions) are rebuilt in the frame of the edit;
-/// bigger ones on a thread, so the window never freezes.
-const INLINE_REBUILD_POSES: usize = 64;
 
 /// How the editor was started.
 #[derive(Clone, Debug, Default)]
@@ -40,71 +43,31 @@ pub struct EditorOptions {
     /// The editor's own folder (recent files, autosave of a never-saved project); default
     /// `$XDG_CONFIG_HOME/posespace`.
     pub config_dir: Option<PathBuf>,
-}
-
-/// A message for the user: an error to read, or a note.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Message {
-    /// Whether it is an error.
-    pub error: bool,
-    /// The text (for errors: naming the file and place).
-    pub text: String,
-}
-
-/// Something that must wait for "Save / Discard / Cancel" about unsaved changes.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Pending {
-    /// Quit the editor.
-    Quit,
-    /// Open this file.
-    Open(PathBuf),
-    /// Go back to the built-in demo.
-    Demo,
+    /// Choose files in the editor's own browser from the start (else the desktop's dialog first).
+    pub in_app_files: bool,
+    /// Replaces the desktop's file dialog (tests: one that answers at once, as rfd does without a
+    /// portal).
+    pub native_dialog: Option<NativeDialogFn>,
 }
 
 /// The editor.
 pub struct EditorApp {
-    /// The open project.
+    /// The open project, its history, selection and DOF values.
     pub doc: Document,
-    /// Undo and redo.
-    pub history: History,
-    /// The current DOF values, per region.
-    pub values: Vec<Vec<f64>>,
-    /// The selected region.
-    pub region: usize,
-    /// The selected pose of the selected region.
-    pub selected_pose: Option<usize>,
-    /// Messages shown until dismissed.
-    pub messages: Vec<Message>,
-    /// The open modal dialog.
-    pub modal: Option<Modal>,
-    /// The 3-D view.
-    pub viewport: Viewport,
-    /// Whether the shortcut help is shown.
-    pub show_help: bool,
+    /// What is computed from the document.
+    pub derived: Derived,
+    /// What is shown and how.
+    pub views: Views,
     jobs: Jobs,
     config: Option<PathBuf>,
-    driver: Option<PoseDriver>,
-    driver_revision: u64,
-    rebuild_requested: Option<u64>,
-    /// The last region build error, shown in the region panel.
-    pub build_error: Option<String>,
-    /// The scene pose of the current values, and each region's evaluation.
-    pub pose: ScenePose,
-    /// Per region: weights and where the pose landed.
-    pub evaluations: Vec<Option<Evaluation>>,
-    evaluated: Option<(u64, Vec<Vec<f64>>)>,
-    /// Time of the last interpolation (all regions), milliseconds.
-    pub eval_ms: f64,
     options: EditorOptions,
     frames: u64,
     screenshot: Option<Receiver<Arc<egui::ColorImage>>>,
+    /// When the last autosave was written, for which revision.
     last_autosave: Option<(Instant, u64)>,
+    /// The last autosave error shown (shown again only when it changes).
+    autosave_error: Option<String>,
     close_confirmed: bool,
-    /// The pose-space view's state.
-    pub pose_space: PoseSpaceView,
-    coverage: Option<(u64, usize, Box<CoverageReport>)>,
-    coverage_requested: Option<(u64, usize)>,
     /// `EditorOptions::pose`, applied once nothing is loading.
     pending_pose: Vec<String>,
 }
@@ -129,58 +92,30 @@ impl EditorApp {
             ),
         };
         let viewport = Viewport::new(render_state, &doc.asset);
-        let pending_pose = options.pose.clone();
+        let mut views = Views::new(viewport);
+        views.in_app_files = options.in_app_files;
         let mut app = Self {
-            values: doc
-                .project
-                .regions
-                .iter()
-                .map(|r| r.default_values())
-                .collect(),
             doc,
-            history: History::default(),
-            region: 0,
-            selected_pose: None,
-            messages: Vec::new(),
-            modal: None,
-            viewport,
-            show_help: false,
+            derived: Derived::default(),
+            views,
             jobs: Jobs::default(),
             config: options
                 .config_dir
                 .clone()
                 .or_else(super::config::default_config_dir),
-            driver: None,
-            driver_revision: u64::MAX,
-            rebuild_requested: None,
-            build_error: None,
-            pose: ScenePose::default(),
-            evaluations: Vec::new(),
-            evaluated: None,
-            eval_ms: 0.0,
+            pending_pose: options.pose.clone(),
             options,
             frames: 0,
             screenshot: None,
             last_autosave: None,
+            autosave_error: None,
             close_confirmed: false,
-            // The slice is the honest picture when a region has more than two DOFs; its default plane
-            // crosses the first and third DOFs, which in the usual region (a ball joint's two swing
-            // DOFs, then a hinge) spans both joints.
-            pose_space: {
-                let mut view = PoseSpaceView::default();
-                view.mode = super::pose_space::ViewMode::Slice;
-                view.axes = [0, 2, 1];
-                view
-            },
-            coverage: None,
-            coverage_requested: None,
-            pending_pose,
         };
-        app.viewport.reset_view();
+        app.views.viewport.reset_view();
         if let Some(e) = startup_error {
             app.error(e);
         }
-        app.rebuild(ctx);
+        app.derived.update(&app.doc, &mut app.jobs, ctx);
         match app.options.file.clone() {
             Some(file) => app.open(ctx, file),
             None => app.offer_recovery(None),
@@ -190,18 +125,12 @@ impl EditorApp {
 
     /// Shows an error until the user dismisses it.
     pub fn error(&mut self, text: impl Into<String>) {
-        self.messages.push(Message {
-            error: true,
-            text: text.into(),
-        });
+        self.views.error(text);
     }
 
     /// Shows a note until the user dismisses it.
     pub fn note(&mut self, text: impl Into<String>) {
-        self.messages.push(Message {
-            error: false,
-            text: text.into(),
-        });
+        self.views.note(text);
     }
 
     /// Whether background work (opening, importing, rebuilding, a file dialog) is in flight.
@@ -214,301 +143,87 @@ impl EditorApp {
         recent_files(self.config.as_deref())
     }
 
-    /// Opens a file dialog for `purpose` on a thread.
-    pub fn file_dialog(&mut self, ctx: &egui::Context, purpose: DialogPurpose) {
-        let suggested = match purpose {
-            DialogPurpose::ImportMesh => self.doc.mesh_file.clone(),
-            _ => self.doc.path.clone(),
-        };
-        file_dialog(&mut self.jobs, ctx, purpose, suggested);
+    /// The pose driver, once built for the current project.
+    pub fn driver(&self) -> Option<&PoseDriver> {
+        self.derived.driver()
     }
 
     /// The coverage of the selected region, once measured for the current pose spaces.
-    pub fn coverage_report(&self) -> Option<&CoverageReport> {
-        match &self.coverage {
-            Some((revision, region, report))
-                if *revision == self.driver_revision && *region == self.region =>
-            {
-                Some(report)
+    pub fn coverage_report(&self) -> Option<&super::jobs::CoverageReport> {
+        self.derived.coverage_report(self.doc.region)
+    }
+
+    /// Asks for a file for `purpose`: in the desktop's dialog, or in the editor's own browser when
+    /// that dialog is unavailable or the user chose the browser.
+    pub(super) fn choose_file(&mut self, ctx: &egui::Context, purpose: FilePurpose) {
+        let suggested = match purpose {
+            FilePurpose::ImportMesh => self.doc.mesh_file.clone(),
+            FilePurpose::SaveAs if self.doc.path.is_none() => {
+                Some(absolute(Path::new("arm.posespace.json")))
             }
-            _ => None,
-        }
-    }
-
-    /// Measures the selected region's coverage on a thread when the pose spaces changed.
-    fn request_coverage(&mut self, ctx: &egui::Context) {
-        let key = (self.driver_revision, self.region);
-        if self.coverage_report().is_some() || self.coverage_requested == Some(key) {
-            return;
-        }
-        let Some(space) = self
-            .driver
-            .as_ref()
-            .and_then(|d| d.evaluator().regions.get(self.region))
-            .map(|r| r.space.clone())
-        else {
-            return;
-        };
-        self.coverage_requested = Some(key);
-        self.jobs.spawn("coverage", ctx, move || {
-            JobDone::Coverage(
-                key.0,
-                key.1,
-                Box::new(super::coverage_panel::measure(&space)),
-            )
-        });
-    }
-
-    /// The right panel: the pose-space view, the coverage panel and the weight curves.
-    fn pose_space_panel_ui(&mut self, ui: &mut egui::Ui) {
-        let r = self.region;
-        let (Some(region), Some(space)) = (
-            self.doc.project.regions.get(r),
-            self.driver
-                .as_ref()
-                .and_then(|d| d.evaluator().regions.get(r)),
-        ) else {
-            ui.label("No pose space yet: add a region with poses.");
-            return;
-        };
-        let shape_names = &self
-            .driver
-            .as_ref()
-            .map(|d| d.evaluator().shapes.clone())
-            .unwrap_or_default();
-        let Some(values) = self.values.get(r).cloned() else {
-            return;
-        };
-        let mut edited = values.clone();
-        let evaluation = self.evaluations.get(r).and_then(|e| e.as_ref());
-        let input = PoseSpaceInput {
-            region,
-            space,
-            evaluation,
-            shape_names,
-        };
-        let action = pose_space_view_ui(ui, &mut self.pose_space, &input, &mut edited);
-        match action {
-            PoseSpaceAction::GoToPose(p) => super::regions::go_to_pose(self, r, p),
-            _ if edited != values => {
-                for (d, v) in edited.into_iter().enumerate() {
-                    if v.is_finite() {
-                        self.set_value(r, d, v);
-                    }
-                }
+            FilePurpose::ExportRegion => {
+                let name = self
+                    .doc
+                    .project
+                    .regions
+                    .get(self.doc.region)
+                    .map_or("region".to_owned(), |r| r.name.clone());
+                let dir = self
+                    .doc
+                    .path
+                    .as_ref()
+                    .and_then(|p| p.parent().map(Path::to_owned))
+                    .unwrap_or_else(|| absolute(Path::new(".")));
+                Some(dir.join(format!("{name}.setup.json")))
             }
-            _ => {}
-        }
-        ui.separator();
-        super::coverage_panel::coverage_ui(self, ui);
-        ui.separator();
-        let (Some(region), Some(space), Some(values)) = (
-            self.doc.project.regions.get(r),
-            self.driver
-                .as_ref()
-                .and_then(|d| d.evaluator().regions.get(r)),
-            self.values.get(r),
-        ) else {
-            return;
+            _ => self.doc.path.clone(),
         };
-        let curves_input = PoseSpaceInput {
-            region,
-            space,
-            evaluation: self.evaluations.get(r).and_then(|e| e.as_ref()),
-            shape_names,
+        let unavailable = match self.options.native_dialog {
+            Some(_) => None,
+            None => super::jobs::native_dialog_unavailable(),
         };
-        weight_curves_ui(ui, &mut self.pose_space, &curves_input, values);
-    }
-
-    /// The pose driver, once built for the current project.
-    pub fn driver(&self) -> Option<&PoseDriver> {
-        self.driver.as_ref()
-    }
-
-    /// Applies an edit to the project, recorded for undo under `label`.
-    pub fn edit(&mut self, ctx: &egui::Context, label: &str, change: impl FnOnce(&mut Project)) {
-        let before = self.doc.project.clone();
-        change(&mut self.doc.project);
-        if self.doc.project == before {
-            return;
-        }
-        self.history.record(label, before);
-        self.after_project_change(ctx);
-    }
-
-    /// Undoes the last edit.
-    pub fn undo(&mut self, ctx: &egui::Context) {
-        if let Some(project) = self.history.undo(&self.doc.project) {
-            self.doc.project = project;
-            self.after_project_change(ctx);
-        }
-    }
-
-    /// Redoes the last undone edit.
-    pub fn redo(&mut self, ctx: &egui::Context) {
-        if let Some(project) = self.history.redo(&self.doc.project) {
-            self.doc.project = project;
-            self.after_project_change(ctx);
-        }
-    }
-
-    fn after_project_change(&mut self, ctx: &egui::Context) {
-        self.doc.touch();
-        self.sync_values();
-        self.region = self
-            .region
-            .min(self.doc.project.regions.len().saturating_sub(1));
-        if let Some(p) = self.selected_pose
-            && self
-                .doc
-                .project
-                .regions
-                .get(self.region)
-                .is_none_or(|r| p >= r.poses.len())
-        {
-            self.selected_pose = None;
-        }
-        self.rebuild(ctx);
-    }
-
-    /// Keeps the current values in step with the regions and DOFs (matched by name).
-    fn sync_values(&mut self) {
-        let old = std::mem::take(&mut self.values);
-        self.values = self
-            .doc
-            .project
-            .regions
-            .iter()
-            .enumerate()
-            .map(|(r, region)| {
-                region
-                    .dofs
-                    .iter()
-                    .enumerate()
-                    .map(|(d, dof)| {
-                        old.get(r)
-                            .and_then(|v| v.get(d))
-                            .copied()
-                            .filter(|v| v.is_finite())
-                            .unwrap_or(dof.default)
-                    })
-                    .collect()
-            })
-            .collect();
-    }
-
-    /// Sets one DOF value, and the DOFs of other regions that read the same joint channel.
-    pub fn set_value(&mut self, region: usize, dof: usize, value: f64) {
-        if let Some(v) = self.values.get_mut(region).and_then(|r| r.get_mut(dof)) {
-            *v = value;
-        }
-        for group in linked_dofs(&self.doc.project) {
-            if group.contains(&(region, dof)) {
-                for (r, d) in group {
-                    if let Some(v) = self.values.get_mut(r).and_then(|x| x.get_mut(d)) {
-                        *v = value;
-                    }
-                }
+        if self.views.in_app_files || unavailable.is_some() {
+            if unavailable.is_some() {
+                self.views.in_app_files = true;
             }
+            self.open_file_browser(purpose, suggested.as_deref(), unavailable);
+        } else {
+            file_dialog(
+                &mut self.jobs,
+                ctx,
+                purpose,
+                suggested,
+                self.options.native_dialog,
+            );
         }
     }
 
-    /// Rebuilds the pose spaces for the current project: at once for small projects, else on a thread.
-    fn rebuild(&mut self, ctx: &egui::Context) {
-        let revision = self.doc.revision;
-        let poses: usize = self.doc.project.regions.iter().map(|r| r.poses.len()).sum();
-        let shapes: Vec<String> = self
-            .doc
-            .asset
-            .shapes()
-            .into_iter()
-            .map(|s| s.name)
-            .collect();
-        if poses <= INLINE_REBUILD_POSES {
-            let result = PoseDriver::with_shapes(&self.doc.project, shapes);
-            self.install_driver(revision, result);
-        } else if self.rebuild_requested != Some(revision) {
-            self.rebuild_requested = Some(revision);
-            let project = self.doc.project.clone();
-            self.jobs.spawn("rebuilding", ctx, move || {
-                JobDone::Rebuilt(revision, PoseDriver::with_shapes(&project, shapes))
-            });
-        }
-    }
-
-    fn install_driver(
+    fn open_file_browser(
         &mut self,
-        revision: u64,
-        result: Result<PoseDriver, crate::rig::RegionError>,
+        purpose: FilePurpose,
+        suggested: Option<&Path>,
+        reason: Option<String>,
     ) {
-        if revision != self.doc.revision {
-            return;
-        }
-        match result {
-            Ok(driver) => {
-                self.driver = Some(driver);
-                self.build_error = None;
-            }
-            Err(e) => {
-                // Keep the last working pose spaces for display; say what is wrong with the new ones.
-                self.build_error = Some(e.to_string());
-            }
-        }
-        self.driver_revision = revision;
-        self.evaluated = None;
+        let reason = reason.map(|r| {
+            format!("{r} Choose the file here instead (File menu: \"Use the editor's own file browser\").")
+        });
+        self.views.modal = Some(Modal::Files(Box::new(FileBrowser::new(
+            purpose, suggested, reason,
+        ))));
     }
 
-    /// Re-evaluates the weights and the scene pose when the values or the pose spaces changed.
-    fn evaluate(&mut self) {
-        let key = (self.driver_revision, self.values.clone());
-        if self.evaluated.as_ref() == Some(&key) {
-            return;
-        }
-        let started = Instant::now();
-        match &mut self.driver {
-            Some(driver) if driver.evaluator().regions.len() == self.doc.project.regions.len() => {
-                let (pose, evaluations) =
-                    driver.pose(&self.doc.project, &self.doc.asset, &self.values);
-                self.pose = pose;
-                self.evaluations = evaluations;
-            }
-            _ => {
-                self.pose = ScenePose::rest(&self.doc.asset);
-                self.pose.locals =
-                    crate::rig::pose_locals(&self.doc.asset, &self.doc.project, &self.values);
-                self.evaluations = vec![None; self.doc.project.regions.len()];
-            }
-        }
-        self.eval_ms = started.elapsed().as_secs_f64() * 1e3;
-        self.evaluated = Some(key);
-    }
-
-    /// Replaces the document (after open, new, recover).
-    fn set_document(&mut self, doc: Document) {
-        self.doc = doc;
-        self.history.clear();
-        self.values = self
-            .doc
-            .project
-            .regions
-            .iter()
-            .map(|r| r.default_values())
-            .collect();
-        self.region = 0;
-        self.selected_pose = None;
-        self.viewport.set_asset(&self.doc.asset);
-        self.viewport.reset_view();
-        self.driver = None;
-        self.driver_revision = u64::MAX;
-        self.rebuild_requested = None;
-        self.evaluated = None;
-        self.last_autosave = None;
+    /// Replaces the current project's mesh by a glTF file, keeping the regions.
+    pub fn import_mesh(&mut self, ctx: &egui::Context, path: PathBuf) {
+        self.jobs.spawn("importing", ctx, move || {
+            let result = crate::mesh::import_gltf(&path).map_err(|e| e.to_string());
+            JobDone::Mesh(result, path, FilePurpose::ImportMesh)
+        });
     }
 
     /// Opens a project (`.json`) or a mesh (`.glb`/`.gltf`, as a new project) on a thread.
     pub fn open(&mut self, ctx: &egui::Context, path: PathBuf) {
         if self.doc.is_dirty() {
-            self.modal = Some(Modal::Unsaved(Pending::Open(path)));
+            self.views.modal = Some(Modal::Unsaved(Pending::Open(path)));
             return;
         }
         self.open_now(ctx, path);
@@ -521,7 +236,7 @@ impl EditorApp {
         if is_mesh {
             self.jobs.spawn("importing", ctx, move || {
                 let result = crate::mesh::import_gltf(&path).map_err(|e| e.to_string());
-                JobDone::Mesh(result, path, DialogPurpose::Open)
+                JobDone::Mesh(result, path, FilePurpose::Open)
             });
         } else {
             self.jobs.spawn("opening", ctx, move || {
@@ -534,7 +249,7 @@ impl EditorApp {
     /// Goes back to the built-in demo.
     pub fn open_demo(&mut self) {
         if self.doc.is_dirty() {
-            self.modal = Some(Modal::Unsaved(Pending::Demo));
+            self.views.modal = Some(Modal::Unsaved(Pending::Demo));
             return;
         }
         self.open_demo_now();
@@ -547,12 +262,21 @@ impl EditorApp {
         }
     }
 
-    /// Replaces the current project's mesh by a glTF file, keeping the regions.
-    pub fn import_mesh(&mut self, ctx: &egui::Context, path: PathBuf) {
-        self.jobs.spawn("importing", ctx, move || {
-            let result = crate::mesh::import_gltf(&path).map_err(|e| e.to_string());
-            JobDone::Mesh(result, path, DialogPurpose::ImportMesh)
-        });
+    /// Replaces the document (after open, new, recover); closes the dialogs about the old one.
+    pub(super) fn set_document(&mut self, doc: Document) {
+        self.doc = doc;
+        self.views.viewport.set_asset(&self.doc.asset);
+        self.views.viewport.reset_view();
+        self.derived.reset();
+        self.last_autosave = None;
+        if self
+            .views
+            .modal
+            .as_ref()
+            .is_some_and(Modal::is_about_the_project)
+        {
+            self.views.modal = None;
+        }
     }
 
     /// Saves to the document's file, or asks where first.
@@ -567,16 +291,7 @@ impl EditorApp {
 
     /// Asks where to save.
     pub fn save_as(&mut self, ctx: &egui::Context) {
-        if self.doc.path.is_some() {
-            self.file_dialog(ctx, DialogPurpose::SaveAs);
-        } else {
-            file_dialog(
-                &mut self.jobs,
-                ctx,
-                DialogPurpose::SaveAs,
-                Some(PathBuf::from("arm.posespace.json")),
-            );
-        }
+        self.choose_file(ctx, FilePurpose::SaveAs);
     }
 
     /// Writes the project to `path` (atomically, keeping a `.bak`); the demo's embedded mesh is written
@@ -586,7 +301,7 @@ impl EditorApp {
         if self.doc.mesh_file.is_none() {
             let mesh = path.with_file_name("demo_arm.glb");
             if !mesh.exists()
-                && let Err(e) = std::fs::write(&mesh, DEMO_MESH_GLB)
+                && let Err(e) = crate::fileio::write_atomically(&mesh, DEMO_MESH_GLB, false)
             {
                 self.error(format!(
                     "{}: cannot write the demo mesh: {e}",
@@ -600,11 +315,11 @@ impl EditorApp {
         match save_project(&project, &path) {
             Ok(()) => {
                 let old_path = self.doc.path.clone();
-                self.doc.project = project;
-                self.doc.mark_saved(path.clone());
+                self.doc.mark_saved(path.clone(), project);
                 autosave::remove(old_path.as_deref(), self.config.as_deref());
                 autosave::remove(Some(&path), self.config.as_deref());
-                remember_recent(self.config.as_deref(), &path);
+                self.remember(&path);
+                self.note(format!("saved {}", path.display()));
                 true
             }
             Err(e) => {
@@ -614,18 +329,20 @@ impl EditorApp {
         }
     }
 
+    /// Puts `path` first in the recent files; says so when the list cannot be written.
+    fn remember(&mut self, path: &Path) {
+        if let Err(e) = remember_recent(self.config.as_deref(), path) {
+            self.error(e);
+        }
+    }
+
     /// Writes the selected region's setup for a runtime (what `posespace export` writes).
     pub fn export_region(&mut self, path: &Path) -> bool {
-        let Some(region) = self
-            .doc
-            .project
-            .regions
-            .get(self.region)
-            .map(|r| r.name.clone())
-        else {
+        let r = self.doc.region;
+        let Some(region) = self.doc.project.regions.get(r).map(|r| r.name.clone()) else {
             return false;
         };
-        let written = crate::rig::export::export_region(&self.doc.project, self.region)
+        let written = crate::rig::export::export_region(&self.doc.project, r)
             .map_err(|e| e.to_string())
             .and_then(|setup| {
                 crate::fileio::write_atomically(path, setup.to_json().as_bytes(), false)
@@ -649,7 +366,8 @@ impl EditorApp {
     /// Offers the autosave of a document at `path`, if one was left behind.
     fn offer_recovery(&mut self, path: Option<&Path>) {
         if let Some((file, sidecar)) = autosave::find(path, self.config.as_deref()) {
-            self.modal = Some(Modal::Recover(file, Box::new(sidecar)));
+            let written = std::fs::metadata(&file).and_then(|m| m.modified()).ok();
+            self.views.modal = Some(Modal::Recover(file, written, Box::new(sidecar)));
         }
     }
 
@@ -672,7 +390,7 @@ impl EditorApp {
             Ok(asset) => {
                 let mut doc = Document::unsaved(project, asset, sidecar.mesh_path.clone());
                 doc.path = sidecar.project_path.clone();
-                doc.touch();
+                doc.mark_changed();
                 self.set_document(doc);
                 self.note("recovered the unsaved changes; save to keep them");
             }
@@ -681,7 +399,7 @@ impl EditorApp {
     }
 
     /// Carries out what waited for the unsaved-changes question.
-    pub fn resume(&mut self, ctx: &egui::Context, pending: Pending) {
+    pub(super) fn resume(&mut self, ctx: &egui::Context, pending: Pending) {
         autosave::remove(self.doc.path.as_deref(), self.config.as_deref());
         match pending {
             Pending::Quit => {
@@ -700,39 +418,35 @@ impl EditorApp {
         }
         for text in std::mem::take(&mut self.pending_pose) {
             match crate::rig::parse_dof_setting(&self.doc.project, &text) {
-                Ok((region, dof, value)) => self.set_value(region, dof, value),
+                Ok((region, dof, value)) => self.doc.set_value(region, dof, value),
                 Err(why) => self.error(format!("--pose {why}")),
             }
         }
     }
 
-    fn handle_jobs(&mut self, ctx: &egui::Context) {
+    fn handle_jobs(&mut self, ctx: &egui::Context, commands: &mut Commands) {
         for done in self.jobs.poll() {
             match done {
                 JobDone::Project(Ok(loaded), path) => {
                     let path = absolute(&path);
-                    remember_recent(self.config.as_deref(), &path);
+                    self.remember(&path);
                     self.set_document(Document::from_loaded(loaded, Some(path.clone())));
                     self.offer_recovery(Some(&path));
                 }
                 JobDone::Project(Err(e), _) | JobDone::Mesh(Err(e), _, _) => self.error(e),
-                JobDone::Mesh(Ok(asset), path, DialogPurpose::ImportMesh) => {
+                JobDone::Mesh(Ok(asset), path, FilePurpose::ImportMesh) => {
                     let path = absolute(&path);
-                    let before = self.doc.project.clone();
-                    self.doc.asset = asset;
-                    self.doc.mesh_file = Some(path.clone());
-                    self.doc.project.mesh = path.to_string_lossy().into_owned();
-                    self.history.record("import mesh", before);
-                    self.viewport.set_asset(&self.doc.asset);
+                    self.doc.replace_mesh(asset, path.clone());
+                    self.views.viewport.set_asset(&self.doc.asset);
                     let problems = crate::rig::validate(&self.doc.project, Some(&self.doc.asset));
                     for p in problems {
                         self.error(format!("{}: {p}", path.display()));
                     }
-                    self.after_project_change(ctx);
+                    self.revalidate_dialog();
                 }
                 JobDone::Mesh(Ok(asset), path, _) => {
                     let path = absolute(&path);
-                    remember_recent(self.config.as_deref(), &path);
+                    self.remember(&path);
                     let project = Project {
                         mesh: path.to_string_lossy().into_owned(),
                         regions: Vec::new(),
@@ -741,44 +455,45 @@ impl EditorApp {
                     self.note("a new project for this mesh: add a region to start");
                 }
                 JobDone::Rebuilt(revision, result) => {
-                    if self.rebuild_requested == Some(revision) {
-                        self.rebuild_requested = None;
-                    }
-                    self.install_driver(revision, result);
+                    self.derived.rebuilt(&self.doc, revision, result)
                 }
                 JobDone::Coverage(revision, region, report) => {
-                    self.coverage = Some((revision, region, report));
-                    self.coverage_requested = None;
+                    self.derived.coverage_measured(revision, region, report)
                 }
-                JobDone::Dialog(_, None) => {}
-                JobDone::Dialog(DialogPurpose::Open, Some(path)) => self.open(ctx, path),
-                JobDone::Dialog(DialogPurpose::ImportMesh, Some(path)) => {
-                    self.import_mesh(ctx, path)
+                JobDone::Dialog(_, NativeAnswer::Cancelled) => {}
+                JobDone::Dialog(purpose, NativeAnswer::Chosen(path)) => {
+                    commands.push(Command::FileChosen(purpose, path))
                 }
-                JobDone::Dialog(DialogPurpose::SaveAs, Some(path)) => {
-                    self.save_to(&path);
-                }
-                JobDone::Dialog(DialogPurpose::ExportRegion, Some(path)) => {
-                    self.export_region(&path);
+                JobDone::Dialog(purpose, NativeAnswer::Unavailable(reason)) => {
+                    self.views.in_app_files = true;
+                    let suggested = self.doc.path.clone();
+                    self.open_file_browser(purpose, suggested.as_deref(), Some(reason));
                 }
             }
         }
-        if self.driver_revision != self.doc.revision && self.rebuild_requested.is_none() {
-            self.rebuild(ctx);
+        let _ = ctx;
+    }
+
+    /// Closes the dialog if what it is about no longer exists (after an edit, undo, redo, import).
+    pub(super) fn revalidate_dialog(&mut self) {
+        if let Some(modal) = &self.views.modal
+            && !modal.still_valid(&self.doc)
+        {
+            self.views.modal = None;
+            self.note("the dialog closed: what it was about no longer exists");
         }
     }
 
-    fn handle_files_dropped(&mut self, ctx: &egui::Context) {
-        let dropped: Vec<PathBuf> = ctx.input(|i| {
+    fn handle_files_dropped(&mut self, ctx: &egui::Context, commands: &mut Commands) {
+        let dropped: Option<PathBuf> = ctx.input(|i| {
             i.raw
                 .dropped_files
                 .iter()
                 .map(|f| f.path().to_owned())
-                .filter(|p| !p.as_os_str().is_empty())
-                .collect()
+                .find(|p| !p.as_os_str().is_empty())
         });
-        if let Some(path) = dropped.into_iter().next() {
-            self.open(ctx, path);
+        if let Some(path) = dropped {
+            commands.push(Command::OpenPath(path));
         }
     }
 
@@ -788,10 +503,12 @@ impl EditorApp {
             && self.doc.is_dirty()
         {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
-            self.modal = Some(Modal::Unsaved(Pending::Quit));
+            self.views.modal = Some(Modal::Unsaved(Pending::Quit));
         }
     }
 
+    /// Writes the autosave every few seconds while there are unsaved changes; a failure is shown
+    /// (once per distinct error), never dropped.
     fn autosave(&mut self) {
         if !self.doc.is_dirty() {
             return;
@@ -803,9 +520,18 @@ impl EditorApp {
                     && at.elapsed().as_secs_f64() >= autosave::INTERVAL_SECONDS
             }
         };
-        if due {
-            autosave::write(&self.doc, self.config.as_deref());
-            self.last_autosave = Some((Instant::now(), self.doc.revision));
+        if !due {
+            return;
+        }
+        self.last_autosave = Some((Instant::now(), self.doc.revision));
+        match autosave::write(&self.doc, self.config.as_deref()) {
+            Ok(()) => self.autosave_error = None,
+            Err(e) => {
+                if self.autosave_error.as_deref() != Some(e.as_str()) {
+                    self.error(format!("autosave failed: {e}"));
+                    self.autosave_error = Some(e);
+                }
+            }
         }
     }
 
@@ -846,46 +572,86 @@ impl EditorApp {
         }
     }
 
+    /// Applies the commands queued so far.
+    fn apply_all(&mut self, ctx: &egui::Context, commands: &mut Commands) {
+        for command in commands.take() {
+            self.apply(ctx, command);
+        }
+    }
+
     /// One frame of the editor (what eframe's `ui` calls; tests call it through kittest).
     pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
-        self.handle_jobs(&ctx);
+        let mut commands = Commands::default();
+        self.handle_jobs(&ctx, &mut commands);
         self.apply_pending_pose();
-        self.handle_files_dropped(&ctx);
+        self.handle_files_dropped(&ctx, &mut commands);
         self.handle_close(&ctx);
-        super::shortcuts::handle(self, &ctx);
-        self.evaluate();
+        collect_shortcuts(&ctx, self.views.modal.is_some(), &mut commands);
+        self.apply_all(&ctx, &mut commands);
+        self.derived.update(&self.doc, &mut self.jobs, &ctx);
         ctx.send_viewport_cmd(egui::ViewportCommand::Title(self.doc.title()));
-        egui::Panel::top("menu").show(ui, |ui| super::menu::menu_bar_ui(self, ui));
-        egui::Panel::bottom("status").show(ui, |ui| super::status::status_bar_ui(self, ui));
+        let menu = MenuInfo {
+            view: self.views.viewport.view,
+            in_app_files: self.views.in_app_files,
+            config: self.config.as_deref(),
+        };
+        egui::Panel::top("menu").show(ui, |ui| menu_bar_ui(ui, &self.doc, &menu, &mut commands));
+        let status = StatusInfo {
+            backend: self.views.viewport.backend(),
+            gpu_ms: self.views.viewport.gpu_ms,
+            busy: self.is_busy(),
+        };
+        egui::Panel::bottom("status").show(ui, |ui| {
+            status_bar_ui(ui, &self.doc, &self.derived, &status)
+        });
         egui::Panel::left("regions")
             .resizable(true)
-            .default_size(280.0)
+            .default_size(300.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| super::regions::regions_ui(self, ui));
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    regions_ui(ui, &self.doc, &self.derived, &mut commands)
+                });
             });
-        self.request_coverage(&ctx);
+        self.derived.request_coverage(
+            self.doc.region,
+            super::coverage_panel::measure,
+            &mut self.jobs,
+            &ctx,
+        );
         egui::Panel::right("pose space")
             .resizable(true)
             .default_size(400.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| self.pose_space_panel_ui(ui));
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    pose_space_panel_ui(
+                        ui,
+                        &mut self.views.pose_space,
+                        &self.doc,
+                        &self.derived,
+                        &mut commands,
+                    )
+                });
             });
         egui::Panel::bottom("weights")
             .resizable(true)
             .default_size(150.0)
-            .show(ui, |ui| {
-                super::weights::weights_ui(self, ui);
-            });
+            .show(ui, |ui| weights_ui(ui, &self.doc, &self.derived));
         egui::CentralPanel::default().show(ui, |ui| {
-            let (asset, pose) = (&self.doc.asset, &self.pose);
-            self.viewport.ui(ui, asset, pose);
+            self.views
+                .viewport
+                .ui(ui, &self.doc.asset, &self.derived.pose);
         });
-        super::modals::modal_ui(self, &ctx);
-        super::messages::messages_ui(self, &ctx);
-        if self.show_help {
-            super::shortcuts::help_window(&ctx, &mut self.show_help);
+        if let Some(modal) = &mut self.views.modal
+            && modal_ui(&ctx, modal, &self.doc, &mut commands) == super::dialog::Outcome::Close
+        {
+            self.views.modal = None;
         }
+        messages_ui(&ctx, &mut self.views.messages);
+        if self.views.show_help {
+            help_window(&ctx, &mut self.views.show_help);
+        }
+        self.apply_all(&ctx, &mut commands);
         self.autosave();
         self.scripted_exit(&ctx);
     }

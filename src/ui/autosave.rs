@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 pub const INTERVAL_SECONDS: f64 = 20.0;
 
 /// What an autosave holds.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Sidecar {
     /// The project file the changes belong to (`None`: never saved).
     pub project_path: Option<PathBuf>,
@@ -33,26 +33,23 @@ pub fn sidecar_path(path: Option<&Path>, config: Option<&Path>) -> Option<PathBu
     }
 }
 
-/// Writes the document's sidecar (best effort; returns whether it worked).
-pub fn write(doc: &Document, config: Option<&Path>) -> bool {
+/// Writes the document's sidecar; an error names the file.
+pub fn write(doc: &Document, config: Option<&Path>) -> Result<(), String> {
     let Some(path) = sidecar_path(doc.path.as_deref(), config) else {
-        return false;
+        return Err("no folder for the autosave (set HOME or XDG_CONFIG_HOME)".into());
     };
     let sidecar = Sidecar {
         project_path: doc.path.clone(),
         mesh_path: doc.mesh_file.clone(),
         project: doc.project.to_json(),
     };
-    let Ok(text) = serde_json::to_string_pretty(&sidecar) else {
-        return false;
-    };
+    let text = serde_json::to_string_pretty(&sidecar)
+        .map_err(|e| format!("{}: cannot encode: {e}", path.display()))?;
     if let Some(dir) = path.parent() {
-        let _ = std::fs::create_dir_all(dir);
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    let temporary = path.with_extension("autosave-writing");
-    std::fs::write(&temporary, text)
-        .and_then(|()| std::fs::rename(&temporary, &path))
-        .is_ok()
+    crate::fileio::write_atomically(&path, text.as_bytes(), false)
+        .map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// A sidecar left for a document at `path`, if one exists and is newer than the project file.

@@ -25,17 +25,19 @@ pub fn recent_files(dir: Option<&Path>) -> Vec<PathBuf> {
         .unwrap_or_default()
 }
 
-/// Puts `file` first in the recent files (best effort: a read-only home loses only the list).
-pub fn remember_recent(dir: Option<&Path>, file: &Path) {
-    let Some(dir) = dir else { return };
+/// Puts `file` first in the recent files; an error names the list's file (the editor shows it: a
+/// read-only home loses only the list, but the user is told).
+pub fn remember_recent(dir: Option<&Path>, file: &Path) -> Result<(), String> {
+    let Some(dir) = dir else { return Ok(()) };
     let mut list = recent_files(Some(dir));
     let file = std::fs::canonicalize(file).unwrap_or_else(|_| file.to_owned());
     list.retain(|p| *p != file);
     list.insert(0, file);
     list.truncate(RECENT_LIMIT);
-    if std::fs::create_dir_all(dir).is_ok()
-        && let Ok(text) = serde_json::to_string_pretty(&list)
-    {
-        let _ = std::fs::write(dir.join("recent.json"), text);
-    }
+    let target = dir.join("recent.json");
+    let text = serde_json::to_string_pretty(&list)
+        .map_err(|e| format!("{}: cannot write the recent files: {e}", target.display()))?;
+    std::fs::create_dir_all(dir)
+        .and_then(|()| crate::fileio::write_atomically(&target, text.as_bytes(), false))
+        .map_err(|e| format!("{}: cannot write the recent files: {e}", target.display()))
 }

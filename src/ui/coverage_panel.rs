@@ -1,7 +1,9 @@
 //! The coverage panel: how much of the DOF box the sculpted poses interpolate, where the pose is worst
 //! covered, the pose to sculpt next (one click adds it), slivers, and poses without their mirror image.
 
-use super::app::EditorApp;
+use super::command::{Command, Commands};
+use super::derived::Derived;
+use super::document::Document;
 use super::jobs::CoverageReport;
 use crate::rig::symmetry::missing_mirrors;
 
@@ -34,14 +36,14 @@ pub fn measure(space: &crate::interp::PoseSpace) -> CoverageReport {
 }
 
 /// The panel for the selected region.
-pub fn coverage_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let r = app.region;
-    let Some(region) = app.doc.project.regions.get(r).cloned() else {
+pub fn coverage_ui(ui: &mut egui::Ui, doc: &Document, derived: &Derived, commands: &mut Commands) {
+    let r = doc.region;
+    let Some(region) = doc.project.regions.get(r) else {
         return;
     };
     let names: Vec<String> = region.dofs.iter().map(|d| d.name.clone()).collect();
     ui.strong("Coverage");
-    let Some(report) = app.coverage_report().cloned() else {
+    let Some(report) = derived.coverage_report(r) else {
         ui.horizontal(|ui| {
             ui.spinner();
             ui.label("measuring…");
@@ -63,12 +65,15 @@ pub fn coverage_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
             c.worst.distance
         ));
         if ui.small_button("Go there").clicked() {
-            for (d, v) in c.worst.pose.iter().enumerate() {
-                app.set_value(r, d, *v);
+            for (dof, v) in c.worst.pose.iter().enumerate() {
+                commands.push(Command::SetValue {
+                    region: r,
+                    dof,
+                    value: *v,
+                });
             }
         }
     });
-    let ctx = ui.ctx().clone();
     match &report.suggestion {
         Some(s) => {
             ui.horizontal_wrapped(|ui| {
@@ -82,7 +87,11 @@ pub fn coverage_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
                     .on_hover_text("A new pose here; then sculpt and assign its shape")
                     .clicked()
                 {
-                    add_pose(app, &ctx, r, "suggested", s.pose.clone());
+                    commands.push(Command::AddPose {
+                        region: r,
+                        stem: "suggested".into(),
+                        values: s.pose.clone(),
+                    });
                 }
             });
         }
@@ -91,14 +100,15 @@ pub fn coverage_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
     }
     if !report.slivers.is_empty() {
-        ui.label(format!("{} sliver simplices (quality below {SLIVER_QUALITY}); weights change fast across them:", report.slivers.len()));
+        ui.label(format!("{} sliver simplices (quality below {SLIVER_QUALITY}); weights change fast across them:", report.slivers.len()))
+            .on_hover_text("A sliver is a flat, needle- or blade-like simplex: its corner poses almost lie on one line or plane, so a small slider move swings the weights. Adding or moving a pose near it helps.");
         for sliver in report.slivers.iter().take(5) {
             let poses: Vec<String> = sliver
                 .vertices
                 .iter()
                 .map(|&v| {
-                    app.driver()
-                        .and_then(|d| d.evaluator().regions.get(r))
+                    derived
+                        .space(r)
                         .and_then(|space| space.sample_pose.get(v))
                         .and_then(|&p| region.poses.get(p))
                         .map_or_else(|| "centroid".to_owned(), |p| p.name.clone())
@@ -112,7 +122,7 @@ pub fn coverage_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
             ));
         }
     }
-    let missing = missing_mirrors(&region);
+    let missing = missing_mirrors(region);
     if !missing.is_empty() {
         ui.label("Poses without their mirror image on a symmetric DOF:");
         for m in missing.iter().take(8) {
@@ -123,41 +133,13 @@ pub fn coverage_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
                 ));
                 if ui.small_button("Add mirror pose").clicked() {
                     let name = format!("{}_mirror", region.poses[m.pose].name);
-                    add_pose(app, &ctx, r, &name, m.mirror.clone());
+                    commands.push(Command::AddPose {
+                        region: r,
+                        stem: name,
+                        values: m.mirror.clone(),
+                    });
                 }
             });
         }
-    }
-}
-
-fn add_pose(app: &mut EditorApp, ctx: &egui::Context, r: usize, stem: &str, values: Vec<f64>) {
-    let Some(region) = app.doc.project.regions.get(r) else {
-        return;
-    };
-    if region.poses.iter().any(|p| p.values == values) {
-        app.error("a pose is already at these values");
-        return;
-    }
-    let name = (1..)
-        .map(|i| {
-            if i == 1 {
-                stem.to_owned()
-            } else {
-                format!("{stem}{i}")
-            }
-        })
-        .find(|n| !region.poses.iter().any(|p| &p.name == n))
-        .unwrap_or_else(|| stem.to_owned());
-    let pose = crate::rig::Pose {
-        name,
-        values: values.clone(),
-        shape: None,
-        enabled: true,
-    };
-    app.edit(ctx, "add pose", |project| {
-        project.regions[r].poses.push(pose)
-    });
-    for (d, v) in values.into_iter().enumerate() {
-        app.set_value(r, d, v);
     }
 }

@@ -1,10 +1,12 @@
-//! The document being edited: the project, its mesh, where it lives and whether it is saved.
+//! The document being edited: the project, its mesh, where it lives, its undo history, the selection
+//! and the DOF values; whether it is saved is a comparison of two numbers, never of serialised text.
 
+use super::history::History;
 use crate::mesh::MeshAsset;
-use crate::rig::{LoadedProject, Project};
+use crate::rig::{LoadedProject, Project, linked_dofs};
 use std::path::PathBuf;
 
-/// A project open in the editor.
+/// A project open in the editor, with everything the user changes about it.
 #[derive(Clone, Debug)]
 pub struct Document {
     /// The project being edited.
@@ -16,52 +18,59 @@ pub struct Document {
     pub path: Option<PathBuf>,
     /// The mesh file (absolute); `None` for the built-in demo's embedded mesh.
     pub mesh_file: Option<PathBuf>,
-    /// The project text as last saved or loaded, to tell whether there are unsaved changes.
-    saved_text: String,
-    /// Bumped on every edit, so views can tell the project changed without comparing it.
+    /// Undo and redo.
+    pub history: History,
+    /// The current DOF values, per region.
+    pub values: Vec<Vec<f64>>,
+    /// The selected region (an index kept in range by every edit).
+    pub region: usize,
+    /// The selected pose of the selected region (kept in range by every edit).
+    pub selected_pose: Option<usize>,
+    /// Bumped on every change of the project or its mesh (edit, undo, redo), so derived data can tell
+    /// it changed without comparing it.
     pub revision: u64,
+    /// Which state of the project this is: each edit makes a new one, undo and redo go back to one.
+    content: u64,
+    /// The `content` last saved or loaded.
+    saved_content: u64,
+    /// The next fresh `content`.
+    next_content: u64,
 }
 
 impl Document {
     /// A document for a project loaded from `path` (`None`: the built-in demo).
     pub fn from_loaded(loaded: LoadedProject, path: Option<PathBuf>) -> Self {
-        let saved_text = if path.is_some() {
-            loaded.project.to_json()
-        } else {
-            String::new()
-        };
         let mesh_file = path
             .as_ref()
             .map(|p| absolute(&crate::rig::file::mesh_path(p, &loaded.project)));
-        Self {
-            project: loaded.project,
-            asset: loaded.asset,
-            path,
-            mesh_file,
-            saved_text,
-            revision: 0,
-        }
+        let mut doc = Self::unsaved(loaded.project, loaded.asset, mesh_file);
+        doc.path = path;
+        doc
     }
 
     /// A new, unsaved document for a mesh read from `mesh_file`.
     pub fn unsaved(project: Project, asset: MeshAsset, mesh_file: Option<PathBuf>) -> Self {
+        let values = project.regions.iter().map(|r| r.default_values()).collect();
         Self {
             project,
             asset,
             path: None,
             mesh_file,
-            saved_text: String::new(),
+            history: History::default(),
+            values,
+            region: 0,
+            selected_pose: None,
             revision: 0,
+            content: 0,
+            saved_content: 0,
+            next_content: 1,
         }
     }
 
-    /// Whether the project differs from the file on disk (always, for a project never saved that has
-    /// been edited).
+    /// Whether the project differs from the file on disk (for a project never saved: whether it was
+    /// edited). Undoing back to the saved state makes it clean again.
     pub fn is_dirty(&self) -> bool {
-        if self.path.is_none() {
-            return self.revision > 0;
-        }
-        self.project.to_json() != self.saved_text
+        self.content != self.saved_content
     }
 
     /// The project with its mesh path made relative to where it will be saved (`/` separators).
@@ -73,15 +82,157 @@ impl Document {
         project
     }
 
-    /// Records that the project was just written to `path`.
-    pub fn mark_saved(&mut self, path: PathBuf) {
-        self.saved_text = self.project.to_json();
+    /// Records that `project` (this document's, with the mesh path as written) was just written to
+    /// `path`.
+    pub fn mark_saved(&mut self, path: PathBuf, project: Project) {
+        if project != self.project {
+            self.project = project;
+            self.revision += 1;
+        }
+        self.saved_content = self.content;
         self.path = Some(path);
     }
 
-    /// Bumps the revision after an edit.
-    pub fn touch(&mut self) {
+    /// Marks the project as changed without an undo step (recovered changes that still need a save).
+    pub fn mark_changed(&mut self) {
+        self.content = self.fresh_content();
         self.revision += 1;
+    }
+
+    fn fresh_content(&mut self) -> u64 {
+        let c = self.next_content;
+        self.next_content += 1;
+        c
+    }
+
+    /// Applies an edit to the project, recorded for undo under `label`; returns whether it changed
+    /// anything.
+    pub fn edit(&mut self, label: &str, change: impl FnOnce(&mut Project)) -> bool {
+        let before = self.project.clone();
+        change(&mut self.project);
+        if self.project == before {
+            return false;
+        }
+        self.history.record(label, before, self.content);
+        self.content = self.fresh_content();
+        self.after_change();
+        true
+    }
+
+    /// Replaces the mesh, recorded for undo (the project's mesh path changes with it).
+    pub fn replace_mesh(&mut self, asset: MeshAsset, path: PathBuf) {
+        let before = self.project.clone();
+        self.asset = asset;
+        self.project.mesh = path.to_string_lossy().into_owned();
+        self.mesh_file = Some(path);
+        self.history.record("import mesh", before, self.content);
+        self.content = self.fresh_content();
+        self.after_change();
+    }
+
+    /// Undoes the last edit; returns whether there was one.
+    pub fn undo(&mut self) -> bool {
+        match self.history.undo(&self.project, self.content) {
+            Some((project, content)) => {
+                self.project = project;
+                self.content = content;
+                self.after_change();
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Redoes the last undone edit; returns whether there was one.
+    pub fn redo(&mut self) -> bool {
+        match self.history.redo(&self.project, self.content) {
+            Some((project, content)) => {
+                self.project = project;
+                self.content = content;
+                self.after_change();
+                true
+            }
+            None => false,
+        }
+    }
+
+    fn after_change(&mut self) {
+        self.revision += 1;
+        self.sync_values();
+        self.region = self
+            .region
+            .min(self.project.regions.len().saturating_sub(1));
+        if let Some(p) = self.selected_pose
+            && self
+                .project
+                .regions
+                .get(self.region)
+                .is_none_or(|r| p >= r.poses.len())
+        {
+            self.selected_pose = None;
+        }
+    }
+
+    /// Keeps the current values in step with the regions and DOFs (matched by name).
+    fn sync_values(&mut self) {
+        let old = std::mem::take(&mut self.values);
+        self.values = self
+            .project
+            .regions
+            .iter()
+            .enumerate()
+            .map(|(r, region)| {
+                region
+                    .dofs
+                    .iter()
+                    .enumerate()
+                    .map(|(d, dof)| {
+                        old.get(r)
+                            .and_then(|v| v.get(d))
+                            .copied()
+                            .filter(|v| v.is_finite())
+                            .unwrap_or(dof.default)
+                    })
+                    .collect()
+            })
+            .collect();
+    }
+
+    /// Sets one DOF value, and the DOFs of other regions that read the same joint channel.
+    pub fn set_value(&mut self, region: usize, dof: usize, value: f64) {
+        if !value.is_finite() {
+            return;
+        }
+        if let Some(v) = self.values.get_mut(region).and_then(|r| r.get_mut(dof)) {
+            *v = value;
+        }
+        for group in linked_dofs(&self.project) {
+            if group.contains(&(region, dof)) {
+                for (r, d) in group {
+                    if let Some(v) = self.values.get_mut(r).and_then(|x| x.get_mut(d)) {
+                        *v = value;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The index of region `name`.
+    pub fn region_index(&self, name: &str) -> Option<usize> {
+        self.project.regions.iter().position(|r| r.name == name)
+    }
+
+    /// The indices of pose `pose` of region `region`.
+    pub fn pose_index(&self, region: &str, pose: &str) -> Option<(usize, usize)> {
+        let r = self.region_index(region)?;
+        let p = self
+            .project
+            .regions
+            .get(r)?
+            .poses
+            .iter()
+            .position(|x| x.name == pose)?;
+        Some((r, p))
     }
 
     /// The file name, or what stands for it before the first save.

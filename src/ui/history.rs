@@ -6,35 +6,41 @@ use crate::rig::Project;
 /// Most undo steps kept.
 const LIMIT: usize = 200;
 
+/// One step: its label, the project on the other side of it and that project's content id (which
+/// tells the document whether it is back at its saved state).
+type Step = (String, Project, u64);
+
 /// The undo and redo stacks, each entry the project before (or after) one edit, with a label.
 #[derive(Clone, Debug, Default)]
 pub struct History {
-    undo: Vec<(String, Project)>,
-    redo: Vec<(String, Project)>,
+    undo: Vec<Step>,
+    redo: Vec<Step>,
 }
 
 impl History {
-    /// Records `before`, the project as it was before an edit described by `label`.
-    pub fn record(&mut self, label: impl Into<String>, before: Project) {
-        self.undo.push((label.into(), before));
+    /// Records `before` (content id `content`), the project as it was before an edit described by
+    /// `label`.
+    pub fn record(&mut self, label: impl Into<String>, before: Project, content: u64) {
+        self.undo.push((label.into(), before, content));
         if self.undo.len() > LIMIT {
             self.undo.remove(0);
         }
         self.redo.clear();
     }
 
-    /// Undoes the last edit: returns the project to restore, given the current one.
-    pub fn undo(&mut self, current: &Project) -> Option<Project> {
-        let (label, before) = self.undo.pop()?;
-        self.redo.push((label, current.clone()));
-        Some(before)
+    /// Undoes the last edit: returns the project to restore and its content id, given the current
+    /// ones.
+    pub fn undo(&mut self, current: &Project, content: u64) -> Option<(Project, u64)> {
+        let (label, before, id) = self.undo.pop()?;
+        self.redo.push((label, current.clone(), content));
+        Some((before, id))
     }
 
     /// Redoes the last undone edit.
-    pub fn redo(&mut self, current: &Project) -> Option<Project> {
-        let (label, after) = self.redo.pop()?;
-        self.undo.push((label, current.clone()));
-        Some(after)
+    pub fn redo(&mut self, current: &Project, content: u64) -> Option<(Project, u64)> {
+        let (label, after, id) = self.redo.pop()?;
+        self.undo.push((label, current.clone(), content));
+        Some((after, id))
     }
 
     /// The label of the edit that undo would revert.
@@ -45,12 +51,6 @@ impl History {
     /// The label of the edit that redo would repeat.
     pub fn redo_label(&self) -> Option<&str> {
         self.redo.last().map(|e| e.0.as_str())
-    }
-
-    /// Forgets everything (a new document).
-    pub fn clear(&mut self) {
-        self.undo.clear();
-        self.redo.clear();
     }
 }
 
@@ -74,15 +74,15 @@ mod tests {
             regions: Vec::new(),
         };
         let mut h = History::default();
-        h.record("to b", a.clone());
-        h.record("to c", b.clone());
+        h.record("to b", a.clone(), 0);
+        h.record("to c", b.clone(), 1);
         assert_eq!(h.undo_label(), Some("to c"));
-        assert_eq!(h.undo(&c), Some(b.clone()));
-        assert_eq!(h.undo(&b), Some(a.clone()));
-        assert_eq!(h.undo(&a), None);
-        assert_eq!(h.redo(&a), Some(b.clone()));
+        assert_eq!(h.undo(&c, 2), Some((b.clone(), 1)));
+        assert_eq!(h.undo(&b, 1), Some((a.clone(), 0)));
+        assert_eq!(h.undo(&a, 0), None);
+        assert_eq!(h.redo(&a, 0), Some((b.clone(), 1)));
         // A new edit drops the redo stack.
-        h.record("elsewhere", b);
-        assert_eq!(h.redo(&a), None);
+        h.record("elsewhere", b, 1);
+        assert_eq!(h.redo(&a, 3), None);
     }
 }

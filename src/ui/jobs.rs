@@ -1,34 +1,41 @@
 //! Work that must not freeze the window (imports, file dialogs, rebuilding big pose spaces) runs on a
 //! thread; its result comes back through a channel the app drains every frame.
 
+use super::command::FilePurpose;
 use crate::mesh::MeshAsset;
 use crate::rig::{LoadedProject, PoseDriver, RegionError};
 use std::path::PathBuf;
 use std::sync::mpsc::{Receiver, Sender, channel};
+use std::time::{Duration, Instant};
 
-/// What a file dialog was opened for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum DialogPurpose {
-    /// Open a project or a mesh.
-    Open,
-    /// Replace the mesh of the current project.
-    ImportMesh,
-    /// Choose where to save the project.
-    SaveAs,
-    /// Choose where to write the selected region's setup for a runtime.
-    ExportRegion,
+/// How a native file dialog ended.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum NativeAnswer {
+    /// The user chose this file.
+    Chosen(PathBuf),
+    /// The user cancelled.
+    Cancelled,
+    /// The dialog could not open (the reason, for the user).
+    Unavailable(String),
 }
+
+/// A stand-in for the desktop's file dialog (tests): answers `None` like a cancel, or a file.
+pub type NativeDialogFn = fn(FilePurpose, Option<PathBuf>) -> Option<PathBuf>;
+
+/// A native dialog that answers "nothing" sooner than this was not shown to anyone: rfd answers at
+/// once, as for a cancel, when no XDG desktop portal runs (a person takes far longer to cancel).
+const UNAVAILABLE_WITHIN: Duration = Duration::from_millis(150);
 
 /// A finished background task.
 pub enum JobDone {
     /// A project and its mesh were read.
     Project(Result<LoadedProject, String>, PathBuf),
     /// A mesh was imported (for a new project, or to replace the current mesh).
-    Mesh(Result<MeshAsset, String>, PathBuf, DialogPurpose),
+    Mesh(Result<MeshAsset, String>, PathBuf, FilePurpose),
     /// The pose spaces were rebuilt for document revision `revision`.
     Rebuilt(u64, Result<PoseDriver, RegionError>),
-    /// A file dialog closed (`None`: cancelled).
-    Dialog(DialogPurpose, Option<PathBuf>),
+    /// A native file dialog closed.
+    Dialog(FilePurpose, NativeAnswer),
     /// The coverage of region `region` at document revision `revision` was measured.
     Coverage(u64, usize, Box<CoverageReport>),
 }
@@ -100,35 +107,66 @@ impl Jobs {
     }
 }
 
-/// Opens a native file dialog on a thread (rfd's portal dialog blocks its caller).
+/// Why the desktop's file dialog cannot open here, when that is known without trying.
+pub fn native_dialog_unavailable() -> Option<String> {
+    if cfg!(target_os = "linux") && std::env::var_os("DBUS_SESSION_BUS_ADDRESS").is_none() {
+        return Some(
+            "The desktop's file dialog is not available (no D-Bus session, so no XDG desktop portal)."
+                .into(),
+        );
+    }
+    None
+}
+
+/// Opens a native file dialog on a thread (rfd's portal dialog blocks its caller); `stand_in`
+/// replaces rfd (tests).
 pub fn file_dialog(
     jobs: &mut Jobs,
     ctx: &egui::Context,
-    purpose: DialogPurpose,
+    purpose: FilePurpose,
     suggested: Option<PathBuf>,
+    stand_in: Option<NativeDialogFn>,
 ) {
     jobs.spawn("dialog", ctx, move || {
-        let mut dialog = rfd::FileDialog::new();
-        dialog = match purpose {
-            DialogPurpose::Open => dialog
-                .add_filter("posespace project or glTF mesh", &["json", "glb", "gltf"])
-                .add_filter("any file", &["*"]),
-            DialogPurpose::ImportMesh => dialog.add_filter("glTF mesh", &["glb", "gltf"]),
-            DialogPurpose::SaveAs => dialog.add_filter("posespace project", &["json"]),
-            DialogPurpose::ExportRegion => dialog.add_filter("region setup", &["json"]),
+        let started = Instant::now();
+        let chosen = match stand_in {
+            Some(f) => f(purpose, suggested),
+            None => rfd_dialog(purpose, suggested),
         };
-        if let Some(path) = &suggested {
-            if let Some(dir) = path.parent() {
-                dialog = dialog.set_directory(dir);
-            }
-            if let Some(name) = path.file_name() {
-                dialog = dialog.set_file_name(name.to_string_lossy());
-            }
-        }
-        let chosen = match purpose {
-            DialogPurpose::Open | DialogPurpose::ImportMesh => dialog.pick_file(),
-            DialogPurpose::SaveAs | DialogPurpose::ExportRegion => dialog.save_file(),
+        let answer = match chosen {
+            Some(path) => NativeAnswer::Chosen(path),
+            None if started.elapsed() < UNAVAILABLE_WITHIN => NativeAnswer::Unavailable(
+                "The desktop's file dialog did not open (it answered at once: no XDG desktop portal \
+                 is running?)."
+                    .into(),
+            ),
+            None => NativeAnswer::Cancelled,
         };
-        JobDone::Dialog(purpose, chosen)
+        JobDone::Dialog(purpose, answer)
     });
+}
+
+fn rfd_dialog(purpose: FilePurpose, suggested: Option<PathBuf>) -> Option<PathBuf> {
+    let mut dialog = rfd::FileDialog::new().set_title(purpose.title());
+    dialog = match purpose {
+        FilePurpose::Open => dialog
+            .add_filter("posespace project or glTF mesh", &["json", "glb", "gltf"])
+            .add_filter("any file", &["*"]),
+        FilePurpose::ImportMesh => dialog.add_filter("glTF mesh", &["glb", "gltf"]),
+        FilePurpose::SaveAs => dialog.add_filter("posespace project", &["json"]),
+        FilePurpose::ExportRegion => dialog.add_filter("region setup", &["json"]),
+    };
+    if let Some(path) = &suggested {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            dialog = dialog.set_directory(dir);
+        }
+        if let Some(name) = path.file_name() {
+            dialog = dialog.set_file_name(name.to_string_lossy());
+        }
+    }
+    if purpose.writes() {
+        dialog.save_file()
+    } else {
+        dialog.pick_file()
+    }
 }

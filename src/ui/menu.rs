@@ -1,112 +1,112 @@
-//! The menu bar: files, edits and view switches.
+//! The menu bar, listed from [`MENUS`]: every command with its shortcut, so the menus and the Help
+//! window cannot drift apart.
 
-use super::app::EditorApp;
-use super::jobs::DialogPurpose;
+use super::command::{Command, Commands, MENUS};
+use super::config::recent_files;
+use super::document::Document;
+use crate::gpu::ViewOptions;
+use std::path::Path;
+
+/// What the menus show besides the document.
+pub struct MenuInfo<'a> {
+    /// The viewport's switches (ticked in the View menu).
+    pub view: ViewOptions,
+    /// Whether the editor's own file browser is in use.
+    pub in_app_files: bool,
+    /// The editor's folder (recent files).
+    pub config: Option<&'a Path>,
+}
 
 /// File, Edit, View and Help menus.
-pub fn menu_bar_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let ctx = ui.ctx().clone();
+pub fn menu_bar_ui(
+    ui: &mut egui::Ui,
+    doc: &Document,
+    info: &MenuInfo<'_>,
+    commands: &mut Commands,
+) {
     egui::MenuBar::new().ui(ui, |ui| {
-        ui.menu_button("File", |ui| {
-            if ui.button("Open project or mesh…").clicked() {
-                app.file_dialog(&ctx, DialogPurpose::Open);
-                ui.close();
-            }
-            if ui.button("Import mesh into this project…").clicked() {
-                app.file_dialog(&ctx, DialogPurpose::ImportMesh);
-                ui.close();
-            }
-            ui.menu_button("Open recent", |ui| {
-                let recent = app.recent_files();
-                if recent.is_empty() {
-                    ui.label("(none yet)");
-                }
-                for path in recent {
-                    if ui.button(path.display().to_string()).clicked() {
-                        app.open(&ctx, path);
+        for (menu, listed) in MENUS {
+            ui.menu_button(menu, |ui| {
+                for command in listed {
+                    if *command == Command::OpenDemo {
+                        recent_ui(ui, info.config, commands);
+                    }
+                    if matches!(
+                        command,
+                        Command::Save | Command::ToggleInAppFiles | Command::Quit
+                    ) {
+                        ui.separator();
+                    }
+                    if command_button(ui, doc, info, command) {
+                        commands.push(command.clone());
                         ui.close();
                     }
                 }
             });
-            if ui.button("Open the built-in demo").clicked() {
-                app.open_demo();
+        }
+    });
+}
+
+/// The menu entry of `command`: its label (for undo and redo, what they would undo), its shortcut,
+/// a tick for a switch; greyed out when it can do nothing.
+fn command_button(
+    ui: &mut egui::Ui,
+    doc: &Document,
+    info: &MenuInfo<'_>,
+    command: &Command,
+) -> bool {
+    let text = match command {
+        Command::Undo => doc
+            .history
+            .undo_label()
+            .map_or_else(|| "Undo".to_owned(), |l| format!("Undo {l}")),
+        Command::Redo => doc
+            .history
+            .redo_label()
+            .map_or_else(|| "Redo".to_owned(), |l| format!("Redo {l}")),
+        _ => command.label().to_owned(),
+    };
+    let enabled = match command {
+        Command::Undo => doc.history.undo_label().is_some(),
+        Command::Redo => doc.history.redo_label().is_some(),
+        Command::ExportRegion | Command::AddPoseHere => !doc.project.regions.is_empty(),
+        _ => true,
+    };
+    let ticked = match command {
+        Command::ToggleWireframe => Some(info.view.wireframe),
+        Command::ToggleHeatmap => Some(info.view.heatmap),
+        Command::ToggleSkeleton => Some(info.view.skeleton),
+        Command::ToggleInAppFiles => Some(info.in_app_files),
+        _ => None,
+    };
+    // A switch shows as selected while it is on.
+    let mut button = egui::Button::selectable(ticked.unwrap_or(false), text);
+    if let Some(shortcut) = command.shortcut() {
+        button = button.shortcut_text(ui.ctx().format_shortcut(&shortcut));
+    }
+    let response = ui.add_enabled(enabled, button);
+    let response = if *command == Command::ToggleInAppFiles {
+        response.on_hover_text(
+            "Choose files in a browser inside the editor: for desktops where the system's file \
+             dialog does not open (no XDG desktop portal)",
+        )
+    } else {
+        response
+    };
+    response.clicked()
+}
+
+fn recent_ui(ui: &mut egui::Ui, config: Option<&Path>, commands: &mut Commands) {
+    ui.menu_button("Open recent", |ui| {
+        let recent = recent_files(config);
+        if recent.is_empty() {
+            ui.label("(none yet)");
+        }
+        for path in recent {
+            if ui.button(path.display().to_string()).clicked() {
+                commands.push(Command::OpenPath(path));
                 ui.close();
             }
-            ui.separator();
-            if ui.button("Save").clicked() {
-                app.save(&ctx);
-                ui.close();
-            }
-            if ui.button("Save as…").clicked() {
-                app.save_as(&ctx);
-                ui.close();
-            }
-            if ui
-                .add_enabled(
-                    !app.doc.project.regions.is_empty(),
-                    egui::Button::new("Export region setup…"),
-                )
-                .clicked()
-            {
-                app.file_dialog(&ctx, DialogPurpose::ExportRegion);
-                ui.close();
-            }
-            ui.separator();
-            if ui.button("Quit").clicked() {
-                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-                ui.close();
-            }
-        });
-        ui.menu_button("Edit", |ui| {
-            let undo = app.history.undo_label().map(|l| format!("Undo {l}"));
-            if ui
-                .add_enabled(
-                    undo.is_some(),
-                    egui::Button::new(undo.unwrap_or_else(|| "Undo".into())),
-                )
-                .clicked()
-            {
-                app.undo(&ctx);
-                ui.close();
-            }
-            let redo = app.history.redo_label().map(|l| format!("Redo {l}"));
-            if ui
-                .add_enabled(
-                    redo.is_some(),
-                    egui::Button::new(redo.unwrap_or_else(|| "Redo".into())),
-                )
-                .clicked()
-            {
-                app.redo(&ctx);
-                ui.close();
-            }
-            ui.separator();
-            if ui.button("Add pose at current values").clicked() {
-                super::regions::add_pose_at_current(app, &ctx);
-                ui.close();
-            }
-        });
-        ui.menu_button("View", |ui| {
-            ui.checkbox(&mut app.viewport.view.wireframe, "Wireframe");
-            ui.checkbox(
-                &mut app.viewport.view.heatmap,
-                "Heat map of the correctives",
-            );
-            ui.checkbox(&mut app.viewport.view.skeleton, "Skeleton");
-            if ui.button("Frame the mesh").clicked() {
-                app.viewport.frame_all();
-                ui.close();
-            }
-            if ui.button("Reset view").clicked() {
-                app.viewport.reset_view();
-                ui.close();
-            }
-        });
-        ui.menu_button("Help", |ui| {
-            if ui.button("Keyboard shortcuts").clicked() {
-                app.show_help = true;
-                ui.close();
-            }
-        });
+        }
     });
 }

@@ -1,10 +1,10 @@
 //! Errors and notes, shown in a corner window until dismissed: a failed load or save is never silent.
 
-use super::app::EditorApp;
+use super::views::Message;
 
 /// The pending messages, newest last, each with a dismiss button.
-pub fn messages_ui(app: &mut EditorApp, ctx: &egui::Context) {
-    if app.messages.is_empty() {
+pub fn messages_ui(ctx: &egui::Context, messages: &mut Vec<Message>) {
+    if messages.is_empty() {
         return;
     }
     let mut dismiss = None;
@@ -14,7 +14,7 @@ pub fn messages_ui(app: &mut EditorApp, ctx: &egui::Context) {
         .collapsible(false)
         .show(ctx, |ui| {
             ui.set_max_width(520.0);
-            for (i, message) in app.messages.iter().enumerate() {
+            for (i, message) in messages.iter().enumerate() {
                 ui.horizontal(|ui| {
                     if message.error {
                         ui.colored_label(ui.visuals().error_fg_color, "error");
@@ -27,15 +27,15 @@ pub fn messages_ui(app: &mut EditorApp, ctx: &egui::Context) {
                     }
                 });
             }
-            if app.messages.len() > 1 && ui.button("Dismiss all").clicked() {
+            if messages.len() > 1 && ui.button("Dismiss all").clicked() {
                 dismiss = Some(usize::MAX);
             }
         });
     match dismiss {
-        Some(usize::MAX) => app.messages.clear(),
-        Some(i) => {
-            app.messages.remove(i);
+        Some(usize::MAX) => messages.clear(),
+        Some(i) if i < messages.len() => {
+            messages.remove(i);
         }
-        None => {}
+        _ => {}
     }
 }

@@ -5,25 +5,37 @@
 //! deformer.
 
 pub mod app;
+mod apply;
 mod autosave;
+pub mod command;
 mod config;
 mod coverage_panel;
 mod cpu_view;
+mod derived;
+mod dialog;
 mod document;
+mod file_browser;
 mod history;
 mod jobs;
 mod menu;
 mod messages;
 mod modals;
 pub mod pose_space;
+mod pose_space_panel;
 mod regions;
 mod shortcuts;
 mod status;
 mod viewport;
+mod views;
 mod weights;
 
 pub use app::{EditorApp, EditorOptions};
+pub use command::{Command, DialogRequest, FilePurpose};
+pub use derived::Derived;
+pub use document::Document;
+pub use modals::{Modal, joint_choices};
 pub use viewport::Backend;
+pub use views::{Message, Views};
 
 /// Opens the editor window and runs it until it closes.
 pub fn run(options: EditorOptions) -> Result<(), String> {

@@ -1,11 +1,21 @@
 //! The editor's dialogs: unsaved changes, crash recovery, renaming, picking a shape, making a region
-//! or a DOF, mirroring.
+//! or a DOF, mirroring, and the editor's own file browser.
+//!
+//! A dialog names its region and pose (never holds an index), reads the document and pushes
+//! [`Command`]s; after every edit, undo, redo or open the app asks [`Modal::still_valid`] and closes
+//! a dialog whose pose or region is gone. Enter confirms and Escape cancels every dialog; a click
+//! outside does nothing, so what was typed is never lost.
 
-use super::app::{EditorApp, Pending};
 use super::autosave::Sidecar;
+use super::command::{Command, Commands, Pending};
+use super::dialog::{Choice, Outcome, dialog, enter_pressed};
+use super::document::Document;
+use super::file_browser::{FileBrowser, file_browser_ui};
+use crate::mesh::MeshAsset;
 use crate::rig::mirror::{mirror_region, parse_patterns};
 use crate::rig::{Channel, Dof, Pose, Region, RegionSettings, RotationOrder};
 use std::path::PathBuf;
+use std::time::SystemTime;
 
 /// A DOF being made in a dialog.
 #[derive(Clone, Debug, PartialEq)]
@@ -14,6 +24,8 @@ pub struct DofForm {
     pub name: String,
     /// The skeleton node it reads.
     pub joint: String,
+    /// The filter typed above the joint list.
+    pub joint_filter: String,
     /// The channel of that node.
     pub channel: Channel,
     /// Slider range.
@@ -27,6 +39,7 @@ impl Default for DofForm {
         Self {
             name: String::new(),
             joint: String::new(),
+            joint_filter: String::new(),
             channel: Channel::RotateZ,
             min: -90.0,
             max: 90.0,
@@ -34,96 +47,214 @@ impl Default for DofForm {
     }
 }
 
-/// The open dialog.
+/// The open dialog, with what the user typed so far.
 #[derive(Clone, Debug)]
 pub enum Modal {
     /// Save, discard or cancel before doing `Pending`.
     Unsaved(Pending),
-    /// An autosave was found at start.
-    Recover(PathBuf, Box<Sidecar>),
+    /// An autosave was found: its file, when it was written, and what it holds.
+    Recover(PathBuf, Option<SystemTime>, Box<Sidecar>),
     /// Rename a pose.
-    RenamePose(usize, usize, String),
+    RenamePose {
+        /// The region's name.
+        region: String,
+        /// The pose's name.
+        pose: String,
+        /// The new name so far.
+        text: String,
+    },
     /// Rename a region.
-    RenameRegion(usize, String),
+    RenameRegion {
+        /// The region's name.
+        region: String,
+        /// The new name so far.
+        text: String,
+    },
     /// Pick the shape a pose carries, with a search filter.
-    PickShape(usize, usize, String),
+    PickShape {
+        /// The region's name.
+        region: String,
+        /// The pose's name.
+        pose: String,
+        /// The search text.
+        filter: String,
+    },
     /// A new region with its first DOF.
     NewRegion(String, DofForm),
     /// A new DOF in a region.
-    AddDof(usize, DofForm),
-    /// Mirror a region: new name and name mapping.
-    Mirror(usize, String, String),
+    AddDof(String, DofForm),
+    /// Mirror a region: its name, the new name and the name mapping.
+    Mirror(String, String, String),
+    /// The editor's own file browser.
+    Files(Box<FileBrowser>),
 }
 
-/// Shows the open dialog and applies what the user chose.
-pub fn modal_ui(app: &mut EditorApp, ctx: &egui::Context) {
-    let Some(modal) = app.modal.take() else {
-        return;
-    };
-    let keep = match modal {
-        Modal::Unsaved(pending) => unsaved_ui(app, ctx, pending),
-        Modal::Recover(file, sidecar) => recover_ui(app, ctx, file, sidecar),
-        Modal::RenamePose(r, p, text) => rename_pose_ui(app, ctx, r, p, text),
-        Modal::RenameRegion(r, text) => rename_region_ui(app, ctx, r, text),
-        Modal::PickShape(r, p, filter) => pick_shape_ui(app, ctx, r, p, filter),
-        Modal::NewRegion(name, form) => new_region_ui(app, ctx, name, form),
-        Modal::AddDof(r, form) => add_dof_ui(app, ctx, r, form),
-        Modal::Mirror(r, name, map) => mirror_ui(app, ctx, r, name, map),
-    };
-    if app.modal.is_none() {
-        app.modal = keep;
+impl Modal {
+    /// Whether the region and pose the dialog is about still exist in `doc`.
+    pub fn still_valid(&self, doc: &Document) -> bool {
+        match self {
+            Self::RenamePose { region, pose, .. } | Self::PickShape { region, pose, .. } => {
+                doc.pose_index(region, pose).is_some()
+            }
+            Self::RenameRegion { region, .. }
+            | Self::AddDof(region, _)
+            | Self::Mirror(region, ..) => doc.region_index(region).is_some(),
+            Self::Unsaved(_) | Self::Recover(..) | Self::NewRegion(..) | Self::Files(_) => true,
+        }
+    }
+
+    /// Whether the dialog is about the open project (closed when another document opens).
+    pub fn is_about_the_project(&self) -> bool {
+        !matches!(self, Self::Unsaved(_) | Self::Recover(..) | Self::Files(_))
     }
 }
 
-fn dialog<R>(ctx: &egui::Context, id: &str, content: impl FnOnce(&mut egui::Ui) -> R) -> (R, bool) {
-    let response = egui::Modal::new(egui::Id::unique(id)).show(ctx, content);
-    let escape = response.should_close();
-    (response.inner, escape)
+/// Shows the open dialog; its choices become commands.
+pub fn modal_ui(
+    ctx: &egui::Context,
+    modal: &mut Modal,
+    doc: &Document,
+    commands: &mut Commands,
+) -> Outcome {
+    match modal {
+        Modal::Unsaved(pending) => unsaved_ui(ctx, pending, doc, commands),
+        Modal::Recover(file, written, sidecar) => {
+            recover_ui(ctx, file, *written, sidecar, commands)
+        }
+        Modal::RenamePose { region, pose, text } => {
+            let title = format!("Rename pose \"{pose}\" of {region}");
+            match text_dialog(ctx, "rename pose", &title, text) {
+                Choice::Ok => {
+                    let to = text.trim().to_owned();
+                    let taken = doc.pose_index(region, &to).is_some() && to != *pose;
+                    if to.is_empty() || taken {
+                        commands.push(Command::Error(format!(
+                            "a pose needs a name no other pose of the region has (\"{to}\")"
+                        )));
+                        return Outcome::Keep;
+                    }
+                    commands.push(Command::RenamePose {
+                        region: region.clone(),
+                        pose: pose.clone(),
+                        to,
+                    });
+                    Outcome::Close
+                }
+                Choice::Cancel => Outcome::Close,
+                Choice::None => Outcome::Keep,
+            }
+        }
+        Modal::RenameRegion { region, text } => {
+            let title = format!("Rename region \"{region}\"");
+            match text_dialog(ctx, "rename region", &title, text) {
+                Choice::Ok => {
+                    let to = text.trim().to_owned();
+                    if to.is_empty() || (to != *region && doc.region_index(&to).is_some()) {
+                        commands.push(Command::Error(format!(
+                            "a region needs a name no other region has (\"{to}\")"
+                        )));
+                        return Outcome::Keep;
+                    }
+                    commands.push(Command::RenameRegion {
+                        region: region.clone(),
+                        to,
+                    });
+                    Outcome::Close
+                }
+                Choice::Cancel => Outcome::Close,
+                Choice::None => Outcome::Keep,
+            }
+        }
+        Modal::PickShape {
+            region,
+            pose,
+            filter,
+        } => pick_shape_ui(ctx, doc, region, pose, filter, commands),
+        Modal::NewRegion(name, form) => new_region_ui(ctx, doc, name, form, commands),
+        Modal::AddDof(region, form) => add_dof_ui(ctx, doc, region, form, commands),
+        Modal::Mirror(region, name, map) => mirror_ui(ctx, doc, region, name, map, commands),
+        Modal::Files(browser) => file_browser_ui(ctx, browser, commands),
+    }
 }
 
-fn unsaved_ui(app: &mut EditorApp, ctx: &egui::Context, pending: Pending) -> Option<Modal> {
+fn unsaved_ui(
+    ctx: &egui::Context,
+    pending: &Pending,
+    doc: &Document,
+    commands: &mut Commands,
+) -> Outcome {
     let ((save, discard, cancel), escape) = dialog(ctx, "unsaved", |ui| {
         ui.heading("Unsaved changes");
         ui.label(format!(
             "{} has changes that are not saved.",
-            app.doc.display_name()
+            doc.display_name()
         ));
+        ui.label("Enter saves, Escape cancels.");
         ui.horizontal(|ui| {
             (
-                ui.button("Save").clicked(),
+                ui.button("Save").clicked() || enter_pressed(ui.ctx()),
                 ui.button("Discard").clicked(),
                 ui.button("Cancel").clicked(),
             )
         })
         .inner
     });
-    if save {
-        if app.doc.path.is_some() {
-            app.save(ctx);
-            if !app.doc.is_dirty() {
-                app.resume(ctx, pending);
-            }
-        } else {
-            app.note("choose where to save, then repeat what you were doing");
-            app.save_as(ctx);
-        }
-        None
-    } else if discard {
-        app.resume(ctx, pending);
-        None
+    if save || discard {
+        commands.push(Command::ResolveUnsaved {
+            pending: pending.clone(),
+            save,
+        });
+        Outcome::Close
     } else if cancel || escape {
-        None
+        Outcome::Close
     } else {
-        Some(Modal::Unsaved(pending))
+        Outcome::Keep
+    }
+}
+
+/// "3 minutes ago" for a time in the past.
+fn ago(when: SystemTime) -> String {
+    let seconds = SystemTime::now()
+        .duration_since(when)
+        .map_or(0, |d| d.as_secs());
+    match seconds {
+        0..60 => format!("{seconds} s ago"),
+        60..7200 => format!("{} min ago", seconds / 60),
+        7200..172_800 => format!("{} hours ago", seconds / 3600),
+        _ => format!("{} days ago", seconds / 86_400),
+    }
+}
+
+/// What an autosave holds, in one line: its regions and poses.
+fn sidecar_summary(sidecar: &Sidecar) -> String {
+    let label = sidecar
+        .project_path
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("untitled"));
+    match crate::rig::parse_project(&label, &sidecar.project) {
+        Ok(project) => {
+            let regions: Vec<String> = project
+                .regions
+                .iter()
+                .map(|r| format!("{} ({} poses)", r.name, r.poses.len()))
+                .collect();
+            if regions.is_empty() {
+                "no regions".to_owned()
+            } else {
+                format!("regions {}", regions.join(", "))
+            }
+        }
+        Err(e) => format!("it cannot be read: {e}"),
     }
 }
 
 fn recover_ui(
-    app: &mut EditorApp,
     ctx: &egui::Context,
-    file: PathBuf,
-    sidecar: Box<Sidecar>,
-) -> Option<Modal> {
+    file: &std::path::Path,
+    written: Option<SystemTime>,
+    sidecar: &Sidecar,
+    commands: &mut Commands,
+) -> Outcome {
     let ((recover, discard), escape) = dialog(ctx, "recover", |ui| {
         ui.heading("Recover unsaved changes?");
         let what = sidecar
@@ -133,183 +264,199 @@ fn recover_ui(
         ui.label(format!(
             "posespace did not close cleanly; changes to {what} were autosaved."
         ));
+        let when = written.map_or_else(|| "at an unknown time".to_owned(), ago);
+        ui.label(format!("Written {when} to {}.", file.display()));
+        ui.label(format!("It holds {}.", sidecar_summary(sidecar)));
+        let mesh = sidecar
+            .mesh_path
+            .as_ref()
+            .map_or("the built-in demo mesh".into(), |p| p.display().to_string());
+        ui.label(format!("Mesh: {mesh}."));
         ui.horizontal(|ui| {
             (
-                ui.button("Recover").clicked(),
+                ui.button("Recover").clicked() || enter_pressed(ui.ctx()),
                 ui.button("Discard").clicked(),
             )
         })
         .inner
     });
     if recover {
-        app.recover(&sidecar);
-        let _ = std::fs::remove_file(&file);
-        None
+        commands.push(Command::Recover(Box::new(sidecar.clone()), file.to_owned()));
+        Outcome::Close
     } else if discard || escape {
-        let _ = std::fs::remove_file(&file);
-        None
+        commands.push(Command::DiscardAutosave(file.to_owned()));
+        Outcome::Close
     } else {
-        Some(Modal::Recover(file, sidecar))
+        Outcome::Keep
     }
 }
 
-/// A one-line text dialog; returns `Some(text)` on OK, `None` while open, and whether it was cancelled.
-fn text_dialog(ctx: &egui::Context, id: &str, title: &str, text: &mut String) -> (bool, bool) {
-    let ((ok, cancel), escape) = dialog(ctx, id, |ui| {
+/// A one-line text dialog.
+fn text_dialog(ctx: &egui::Context, id: &str, title: &str, text: &mut String) -> Choice {
+    let (choice, escape) = dialog(ctx, id, |ui| {
         ui.heading(title);
         let edit = ui.text_edit_singleline(text);
-        edit.request_focus();
-        let enter = edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-        ui.horizontal(|ui| {
-            (
-                ui.button("OK").clicked() || enter,
-                ui.button("Cancel").clicked(),
-            )
-        })
-        .inner
+        if !edit.has_focus() && !edit.lost_focus() {
+            edit.request_focus();
+        }
+        ui.label("Enter confirms, Escape cancels.");
+        ui.horizontal(|ui| (ui.button("OK").clicked(), ui.button("Cancel").clicked()))
+            .inner
     });
-    (ok, cancel || escape)
-}
-
-fn rename_pose_ui(
-    app: &mut EditorApp,
-    ctx: &egui::Context,
-    r: usize,
-    p: usize,
-    mut text: String,
-) -> Option<Modal> {
-    let (ok, cancel) = text_dialog(ctx, "rename pose", "Rename pose", &mut text);
-    if ok {
-        let name = text.trim().to_owned();
-        let taken = app.doc.project.regions.get(r).is_some_and(|reg| {
-            reg.poses
-                .iter()
-                .enumerate()
-                .any(|(i, x)| i != p && x.name == name)
-        });
-        if name.is_empty() || taken {
-            app.error(format!(
-                "a pose needs a name no other pose of the region has (\"{name}\")"
-            ));
-            return Some(Modal::RenamePose(r, p, text));
-        }
-        app.edit(ctx, "rename pose", |project| {
-            let region = &mut project.regions[r];
-            let old = std::mem::replace(&mut region.poses[p].name, name.clone());
-            if region.settings.rest_pose.as_deref() == Some(old.as_str()) {
-                region.settings.rest_pose = Some(name);
-            }
-        });
-        None
-    } else if cancel {
-        None
+    let (ok, cancel) = choice;
+    if ok || enter_pressed(ctx) {
+        Choice::Ok
+    } else if cancel || escape {
+        Choice::Cancel
     } else {
-        Some(Modal::RenamePose(r, p, text))
-    }
-}
-
-fn rename_region_ui(
-    app: &mut EditorApp,
-    ctx: &egui::Context,
-    r: usize,
-    mut text: String,
-) -> Option<Modal> {
-    let (ok, cancel) = text_dialog(ctx, "rename region", "Rename region", &mut text);
-    if ok {
-        let name = text.trim().to_owned();
-        if name.is_empty()
-            || app
-                .doc
-                .project
-                .regions
-                .iter()
-                .enumerate()
-                .any(|(i, x)| i != r && x.name == name)
-        {
-            app.error(format!(
-                "a region needs a name no other region has (\"{name}\")"
-            ));
-            return Some(Modal::RenameRegion(r, text));
-        }
-        app.edit(ctx, "rename region", |project| {
-            project.regions[r].name = name
-        });
-        None
-    } else if cancel {
-        None
-    } else {
-        Some(Modal::RenameRegion(r, text))
+        Choice::None
     }
 }
 
 fn pick_shape_ui(
-    app: &mut EditorApp,
     ctx: &egui::Context,
-    r: usize,
-    p: usize,
-    mut filter: String,
-) -> Option<Modal> {
-    let shapes: Vec<String> = app.doc.asset.shapes().into_iter().map(|s| s.name).collect();
+    doc: &Document,
+    region: &str,
+    pose: &str,
+    filter: &mut String,
+    commands: &mut Commands,
+) -> Outcome {
+    let shapes: Vec<String> = doc.asset.shapes().into_iter().map(|s| s.name).collect();
+    let current = doc
+        .pose_index(region, pose)
+        .and_then(|(r, p)| doc.project.regions.get(r)?.poses.get(p))
+        .and_then(|p| p.shape.clone());
+    let needle = filter.to_lowercase();
+    let matching: Vec<&String> = shapes
+        .iter()
+        .filter(|s| s.to_lowercase().contains(&needle))
+        .collect();
     let mut chosen: Option<Option<String>> = None;
     let (cancel, escape) = dialog(ctx, "pick shape", |ui| {
-        ui.heading("Shape for this pose");
+        ui.heading(format!("Shape for pose \"{pose}\" of {region}"));
+        ui.label(format!(
+            "Now: {}",
+            current.as_deref().unwrap_or("(no shape)")
+        ));
         ui.horizontal(|ui| {
             ui.label("Search");
-            ui.text_edit_singleline(&mut filter).request_focus();
+            let edit = ui.text_edit_singleline(filter);
+            if !edit.has_focus() && !edit.lost_focus() {
+                edit.request_focus();
+            }
         });
-        let needle = filter.to_lowercase();
         egui::ScrollArea::vertical()
             .max_height(320.0)
             .show(ui, |ui| {
-                if ui.button("(no shape)").clicked() {
+                if ui
+                    .selectable_label(current.is_none(), "(no shape)")
+                    .clicked()
+                {
                     chosen = Some(None);
                 }
-                for shape in shapes.iter().filter(|s| s.to_lowercase().contains(&needle)) {
-                    if ui.button(shape).clicked() {
-                        chosen = Some(Some(shape.clone()));
+                for shape in &matching {
+                    let mark = current.as_deref() == Some(shape.as_str());
+                    if ui.selectable_label(mark, shape.as_str()).clicked() {
+                        chosen = Some(Some((*shape).clone()));
                     }
                 }
                 if shapes.is_empty() {
                     ui.label("The mesh has no morph targets.");
                 }
             });
+        if matching.len() == 1 {
+            ui.label("Enter picks the one match.");
+        }
         ui.button("Cancel").clicked()
     });
+    if chosen.is_none() && matching.len() == 1 && enter_pressed(ctx) {
+        chosen = matching.first().map(|s| Some((*s).clone()));
+    }
     if let Some(shape) = chosen {
-        app.edit(ctx, "assign shape", |project| {
-            project.regions[r].poses[p].shape = shape
+        commands.push(Command::AssignShape {
+            region: region.to_owned(),
+            pose: pose.to_owned(),
+            shape,
         });
-        None
+        Outcome::Close
     } else if cancel || escape {
-        None
+        Outcome::Close
     } else {
-        Some(Modal::PickShape(r, p, filter))
+        Outcome::Keep
     }
 }
 
-/// The fields of a DOF, with the skeleton's joints to pick from.
+/// The nodes a DOF may read, once each: the skins' joints first, then other nodes, then `_end`
+/// bones, then the nodes that show a mesh.
+pub fn joint_choices(asset: &MeshAsset) -> Vec<String> {
+    let is_joint = |i: usize| asset.skins.iter().any(|s| s.joints.contains(&i));
+    let is_mesh = |i: usize| asset.instances.iter().any(|m| m.node == i);
+    let mut ranked: Vec<(u8, usize, &str)> = asset
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            let end = n.name.ends_with("_end") || n.name.ends_with("_End");
+            let rank = if is_mesh(i) {
+                3
+            } else if end {
+                2
+            } else if is_joint(i) {
+                0
+            } else {
+                1
+            };
+            (rank, i, n.name.as_str())
+        })
+        .collect();
+    ranked.sort();
+    let mut names: Vec<String> = Vec::new();
+    for (_, _, name) in ranked {
+        if !names.iter().any(|n| n == name) {
+            names.push(name.to_owned());
+        }
+    }
+    names
+}
+
+/// The fields of a DOF, with the skeleton's joints listed inside the dialog (no pop-up that could
+/// open behind it).
 fn dof_form_ui(ui: &mut egui::Ui, form: &mut DofForm, joints: &[String]) {
     egui::Grid::new("dof form").num_columns(2).show(ui, |ui| {
         ui.label("DOF name");
         ui.text_edit_singleline(&mut form.name);
         ui.end_row();
         ui.label("Joint");
-        egui::ComboBox::from_id_salt("joint")
-            .selected_text(form.joint.as_str())
-            .show_ui(ui, |ui| {
-                for j in joints {
-                    ui.selectable_value(&mut form.joint, j.clone(), j);
-                }
+        ui.vertical(|ui| {
+            ui.horizontal(|ui| {
+                ui.label("Filter");
+                ui.text_edit_singleline(&mut form.joint_filter);
             });
+            let needle = form.joint_filter.to_lowercase();
+            egui::ScrollArea::vertical()
+                .id_salt("joints")
+                .max_height(140.0)
+                .show(ui, |ui| {
+                    for j in joints.iter().filter(|j| j.to_lowercase().contains(&needle)) {
+                        ui.selectable_value(&mut form.joint, j.clone(), j);
+                    }
+                });
+            ui.label(format!(
+                "Chosen: {}",
+                if form.joint.is_empty() {
+                    "(none)"
+                } else {
+                    &form.joint
+                }
+            ));
+        });
         ui.end_row();
         ui.label("Channel");
-        egui::ComboBox::from_id_salt("channel")
-            .selected_text(form.channel.name())
-            .show_ui(ui, |ui| {
-                for c in Channel::ALL {
-                    ui.selectable_value(&mut form.channel, c, c.name());
-                }
-            });
+        ui.horizontal_wrapped(|ui| {
+            for c in Channel::ALL {
+                ui.selectable_value(&mut form.channel, c, c.name());
+            }
+        });
         ui.end_row();
         ui.label("Range (degrees)");
         ui.horizontal(|ui| {
@@ -321,7 +468,8 @@ fn dof_form_ui(ui: &mut egui::Ui, form: &mut DofForm, joints: &[String]) {
     });
 }
 
-fn check_dof(form: &DofForm, region: Option<&Region>) -> Result<Dof, String> {
+/// The DOF the form describes, or why it cannot be made.
+pub fn check_dof(form: &DofForm, region: Option<&Region>) -> Result<Dof, String> {
     let name = form.name.trim();
     if name.is_empty() {
         return Err("the DOF needs a name".into());
@@ -360,39 +508,34 @@ fn check_dof(form: &DofForm, region: Option<&Region>) -> Result<Dof, String> {
 }
 
 fn new_region_ui(
-    app: &mut EditorApp,
     ctx: &egui::Context,
-    mut name: String,
-    mut form: DofForm,
-) -> Option<Modal> {
-    let joints: Vec<String> = app.doc.asset.nodes.iter().map(|n| n.name.clone()).collect();
-    let ((ok, cancel), escape) = dialog(ctx, "new region", |ui| {
+    doc: &Document,
+    name: &mut String,
+    form: &mut DofForm,
+    commands: &mut Commands,
+) -> Outcome {
+    let joints = joint_choices(&doc.asset);
+    let (choice, escape) = dialog(ctx, "new region", |ui| {
         ui.heading("New region");
         ui.horizontal(|ui| {
             ui.label("Region name");
-            ui.text_edit_singleline(&mut name);
+            ui.text_edit_singleline(name);
         });
         ui.label("Its first DOF (add more later):");
-        dof_form_ui(ui, &mut form, &joints);
+        dof_form_ui(ui, form, &joints);
         ui.horizontal(|ui| (ui.button("Create").clicked(), ui.button("Cancel").clicked()))
             .inner
     });
-    if ok {
+    let (ok, cancel) = choice;
+    if ok || enter_pressed(ctx) {
         let region_name = name.trim().to_owned();
-        if region_name.is_empty()
-            || app
-                .doc
-                .project
-                .regions
-                .iter()
-                .any(|r| r.name == region_name)
-        {
-            app.error(format!(
+        if region_name.is_empty() || doc.region_index(&region_name).is_some() {
+            commands.push(Command::Error(format!(
                 "a region needs a name no other region has (\"{region_name}\")"
-            ));
-            return Some(Modal::NewRegion(name, form));
+            )));
+            return Outcome::Keep;
         }
-        match check_dof(&form, None) {
+        match check_dof(form, None) {
             Ok(dof) => {
                 let rest = Pose {
                     name: "rest".into(),
@@ -400,136 +543,122 @@ fn new_region_ui(
                     shape: None,
                     enabled: true,
                 };
-                let region = Region {
+                commands.push(Command::AddRegion(Box::new(Region {
                     name: region_name,
                     dofs: vec![dof],
                     poses: vec![rest],
                     settings: RegionSettings::default(),
-                };
-                app.edit(ctx, "add region", |project| project.regions.push(region));
-                app.region = app.doc.project.regions.len().saturating_sub(1);
-                None
+                })));
+                Outcome::Close
             }
             Err(e) => {
-                app.error(e);
-                Some(Modal::NewRegion(name, form))
+                commands.push(Command::Error(e));
+                Outcome::Keep
             }
         }
     } else if cancel || escape {
-        None
+        Outcome::Close
     } else {
-        Some(Modal::NewRegion(name, form))
+        Outcome::Keep
     }
 }
 
 fn add_dof_ui(
-    app: &mut EditorApp,
     ctx: &egui::Context,
-    r: usize,
-    mut form: DofForm,
-) -> Option<Modal> {
-    let joints: Vec<String> = app.doc.asset.nodes.iter().map(|n| n.name.clone()).collect();
-    let ((ok, cancel), escape) = dialog(ctx, "add dof", |ui| {
-        ui.heading("Add a DOF");
-        dof_form_ui(ui, &mut form, &joints);
+    doc: &Document,
+    region: &str,
+    form: &mut DofForm,
+    commands: &mut Commands,
+) -> Outcome {
+    let joints = joint_choices(&doc.asset);
+    let (choice, escape) = dialog(ctx, "add dof", |ui| {
+        ui.heading(format!("Add a DOF to {region}"));
+        dof_form_ui(ui, form, &joints);
         ui.horizontal(|ui| (ui.button("Add").clicked(), ui.button("Cancel").clicked()))
             .inner
     });
-    if ok {
-        match check_dof(&form, app.doc.project.regions.get(r)) {
+    let (ok, cancel) = choice;
+    if ok || enter_pressed(ctx) {
+        let existing = doc
+            .region_index(region)
+            .and_then(|r| doc.project.regions.get(r));
+        match check_dof(form, existing) {
             Ok(dof) => {
-                app.edit(ctx, "add DOF", |project| {
-                    let region = &mut project.regions[r];
-                    for pose in &mut region.poses {
-                        pose.values.push(dof.default);
-                    }
-                    if let Some(ranges) = &mut region.settings.ranges {
-                        ranges.push([dof.min, dof.max]);
-                    }
-                    region.dofs.push(dof);
+                commands.push(Command::AddDof {
+                    region: region.to_owned(),
+                    dof: Box::new(dof),
                 });
-                None
+                Outcome::Close
             }
             Err(e) => {
-                app.error(e);
-                Some(Modal::AddDof(r, form))
+                commands.push(Command::Error(e));
+                Outcome::Keep
             }
         }
     } else if cancel || escape {
-        None
+        Outcome::Close
     } else {
-        Some(Modal::AddDof(r, form))
+        Outcome::Keep
     }
 }
 
 fn mirror_ui(
-    app: &mut EditorApp,
     ctx: &egui::Context,
-    r: usize,
-    mut name: String,
-    mut map: String,
-) -> Option<Modal> {
-    let ((ok, cancel), escape) = dialog(ctx, "mirror", |ui| {
-        ui.heading("Mirror region");
+    doc: &Document,
+    region: &str,
+    name: &mut String,
+    map: &mut String,
+    commands: &mut Commands,
+) -> Outcome {
+    let (choice, escape) = dialog(ctx, "mirror", |ui| {
+        ui.heading(format!("Mirror region {region}"));
         egui::Grid::new("mirror form")
             .num_columns(2)
             .show(ui, |ui| {
                 ui.label("New region");
-                ui.text_edit_singleline(&mut name);
+                ui.text_edit_singleline(name);
                 ui.end_row();
                 ui.label("Names (LEFT=RIGHT)");
-                ui.text_edit_singleline(&mut map)
+                ui.text_edit_singleline(map)
                     .on_hover_text("empty: the first of _L=_R, _l=_r, .L=.R, Left=Right ... found");
                 ui.end_row();
             });
         ui.horizontal(|ui| (ui.button("Mirror").clicked(), ui.button("Cancel").clicked()))
             .inner
     });
-    if ok {
+    let (ok, cancel) = choice;
+    if ok || enter_pressed(ctx) {
         let args: Vec<String> = map.split_whitespace().map(str::to_owned).collect();
         let result = parse_patterns(&args).and_then(|patterns| {
-            let source = app
-                .doc
-                .project
-                .regions
-                .get(r)
-                .map(|x| x.name.clone())
-                .unwrap_or_default();
             mirror_region(
-                &app.doc.project,
-                &source,
+                &doc.project,
+                region,
                 name.trim(),
                 &patterns,
-                Some(&app.doc.asset),
+                Some(&doc.asset),
             )
             .map_err(|e| e.to_string())
         });
         match result {
-            Ok(region) => {
-                let missing: Vec<String> = region
+            Ok(mirrored) => {
+                let shapes = doc.asset.shapes();
+                let missing: Vec<String> = mirrored
                     .poses
                     .iter()
                     .filter_map(|p| p.shape.clone())
-                    .filter(|s| !app.doc.asset.shapes().iter().any(|x| &x.name == s))
+                    .filter(|s| !shapes.iter().any(|x| &x.name == s))
                     .collect();
-                app.edit(ctx, "mirror region", |project| project.regions.push(region));
-                app.region = app.doc.project.regions.len().saturating_sub(1);
-                if !missing.is_empty() {
-                    app.error(format!(
-                        "the mesh lacks the mirrored shapes {}; assign them before saving",
-                        missing.join(", ")
-                    ));
-                }
-                None
+                commands.push(Command::AddMirroredRegion(Box::new(mirrored), missing));
+                Outcome::Close
             }
             Err(e) => {
-                app.error(e);
-                Some(Modal::Mirror(r, name, map))
+                commands.push(Command::Error(e));
+                Outcome::Keep
             }
         }
     } else if cancel || escape {
-        None
+        Outcome::Close
     } else {
-        Some(Modal::Mirror(r, name, map))
+        Outcome::Keep
     }
 }

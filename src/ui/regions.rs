@@ -1,19 +1,24 @@
-//! The left panel: regions, the selected region's DOF sliders, and its poses.
+//! The left panel: regions, the selected region's DOF sliders, and its poses with their actions.
 
-use super::app::EditorApp;
-use super::modals::{DofForm, Modal};
-use crate::rig::Pose;
+use super::command::{Command, Commands, DialogRequest};
+use super::derived::Derived;
+use super::document::Document;
+use crate::rig::Region;
 use egui::RichText;
 
+/// Width of a slider's track (points): fixed, so that the track never moves.
+const SLIDER_WIDTH: f32 = 130.0;
+
+/// Width of a slider's value field (points): fits `-180.0°`, so it never changes width.
+const VALUE_WIDTH: f32 = 62.0;
+
 /// The regions, DOF sliders and pose list.
-pub fn regions_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let ctx = ui.ctx().clone();
+pub fn regions_ui(ui: &mut egui::Ui, doc: &Document, derived: &Derived, commands: &mut Commands) {
     ui.heading("Regions");
     ui.horizontal_wrapped(|ui| {
-        for (i, region) in app.doc.project.regions.iter().enumerate() {
-            if ui.selectable_label(app.region == i, &region.name).clicked() {
-                app.region = i;
-                app.selected_pose = None;
+        for (i, region) in doc.project.regions.iter().enumerate() {
+            if ui.selectable_label(doc.region == i, &region.name).clicked() {
+                commands.push(Command::SelectRegion(i));
             }
         }
     });
@@ -23,74 +28,62 @@ pub fn regions_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
             .on_hover_text("New region with a first DOF")
             .clicked()
         {
-            app.modal = Some(Modal::NewRegion(
-                format!("region{}", app.doc.project.regions.len() + 1),
-                DofForm::default(),
-            ));
+            commands.push(Command::Dialog(DialogRequest::NewRegion));
         }
-        let Some(region) = app.doc.project.regions.get(app.region) else {
+        let Some(region) = doc.project.regions.get(doc.region) else {
             return;
         };
-        let r = app.region;
         if ui.button("Rename").clicked() {
-            app.modal = Some(Modal::RenameRegion(r, region.name.clone()));
+            commands.push(Command::Dialog(DialogRequest::RenameRegion(
+                region.name.clone(),
+            )));
         }
         if ui
             .button("Mirror…")
             .on_hover_text("Make the other side's region")
             .clicked()
         {
-            app.modal = Some(Modal::Mirror(
-                r,
-                format!("{}_mirrored", region.name),
-                String::new(),
-            ));
+            commands.push(Command::Dialog(DialogRequest::Mirror(region.name.clone())));
         }
         if ui.button("Delete").clicked() {
-            app.edit(&ctx, "delete region", |p| {
-                p.regions.remove(r);
-            });
+            commands.push(Command::DeleteRegion(region.name.clone()));
         }
     });
-    if app.doc.project.regions.is_empty() {
+    let Some(region) = doc.project.regions.get(doc.region) else {
         ui.label("No region yet: add one to drive the mesh's shapes.");
         return;
-    }
-    if let Some(error) = &app.build_error {
+    };
+    if let Some(error) = &derived.build_error {
         ui.colored_label(ui.visuals().error_fg_color, error);
     }
     ui.separator();
-    dofs_ui(app, ui);
+    dofs_ui(ui, doc, region, commands);
     ui.separator();
-    poses_ui(app, ui);
+    poses_ui(ui, doc, derived, region, commands);
 }
 
-/// The selected region's DOFs as sliders with numeric entry; double-click a slider to reset it.
-fn dofs_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let r = app.region;
-    let Some(region) = app.doc.project.regions.get(r).cloned() else {
-        return;
-    };
+/// The selected region's DOFs as sliders with a fixed-width value field; double-click a slider to
+/// reset it.
+fn dofs_ui(ui: &mut egui::Ui, doc: &Document, region: &Region, commands: &mut Commands) {
+    let r = doc.region;
     ui.horizontal(|ui| {
         ui.strong("DOFs");
         if ui.small_button("Reset all").clicked() {
-            for (d, dof) in region.dofs.iter().enumerate() {
-                app.set_value(r, d, dof.default);
-            }
+            commands.push(Command::ResetDofs(r));
         }
         if ui.small_button("+ DOF").clicked() {
-            app.modal = Some(Modal::AddDof(r, DofForm::default()));
+            commands.push(Command::Dialog(DialogRequest::AddDof(region.name.clone())));
         }
     });
-    let mut remove = None;
-    for (d, dof) in region.dofs.iter().enumerate() {
-        let mut value = app
-            .values
-            .get(r)
-            .and_then(|v| v.get(d))
-            .copied()
-            .unwrap_or(dof.default);
-        ui.horizontal(|ui| {
+    egui::Grid::new("dofs").num_columns(3).show(ui, |ui| {
+        for (d, dof) in region.dofs.iter().enumerate() {
+            let current = doc
+                .values
+                .get(r)
+                .and_then(|v| v.get(d))
+                .copied()
+                .unwrap_or(dof.default);
+            let mut value = current;
             let label = ui.label(&dof.name).on_hover_text(format!(
                 "{} {} ({}..{})",
                 dof.joint,
@@ -98,10 +91,10 @@ fn dofs_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
                 dof.min,
                 dof.max
             ));
+            ui.spacing_mut().slider_width = SLIDER_WIDTH;
             let slider = egui::Slider::new(&mut value, dof.min..=dof.max)
                 .clamping(egui::SliderClamping::Never)
-                .suffix("°")
-                .max_decimals(2);
+                .show_value(false);
             let response = ui.add(slider).labelled_by(label.id);
             if response.double_clicked() {
                 value = dof.default;
@@ -112,50 +105,44 @@ fn dofs_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
                     ui.close();
                 }
                 if ui.button("Remove DOF").clicked() {
-                    remove = Some(d);
+                    commands.push(Command::RemoveDof {
+                        region: region.name.clone(),
+                        dof: dof.name.clone(),
+                    });
                     ui.close();
                 }
             });
-        });
-        if value.is_finite() && Some(value) != app.values.get(r).and_then(|v| v.get(d)).copied() {
-            app.set_value(r, d, value);
+            ui.add_sized(
+                [VALUE_WIDTH, ui.spacing().interact_size.y],
+                egui::DragValue::new(&mut value)
+                    .speed(0.5)
+                    .fixed_decimals(1)
+                    .suffix("°"),
+            )
+            .labelled_by(label.id);
+            ui.end_row();
+            if value.is_finite() && value != current {
+                commands.push(Command::SetValue {
+                    region: r,
+                    dof: d,
+                    value,
+                });
+            }
         }
-    }
-    if let Some(d) = remove {
-        let ctx = ui.ctx().clone();
-        app.edit(&ctx, "remove DOF", |project| {
-            let region = &mut project.regions[r];
-            region.dofs.remove(d);
-            for pose in &mut region.poses {
-                if d < pose.values.len() {
-                    pose.values.remove(d);
-                }
-            }
-            if let Some(ranges) = &mut region.settings.ranges
-                && d < ranges.len()
-            {
-                ranges.remove(d);
-            }
-        });
-    }
+    });
 }
 
-/// A name no pose of the region has yet.
-fn fresh_pose_name(poses: &[Pose]) -> String {
-    (1..)
-        .map(|i| format!("pose{i}"))
-        .find(|n| !poses.iter().any(|p| &p.name == n))
-        .unwrap_or_else(|| "pose".into())
-}
-
-/// The selected region's poses: enable, rest, shape, go to, rename, delete, add at the current values.
-fn poses_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let ctx = ui.ctx().clone();
-    let r = app.region;
-    let Some(region) = app.doc.project.regions.get(r).cloned() else {
-        return;
-    };
-    let rest = crate::rig::rest_pose(&region);
+/// The selected region's poses: enable, name (click selects, double-click goes to it), shape, weight,
+/// and every action in a visible menu button; the selected pose's actions also as buttons below.
+fn poses_ui(
+    ui: &mut egui::Ui,
+    doc: &Document,
+    derived: &Derived,
+    region: &Region,
+    commands: &mut Commands,
+) {
+    let r = doc.region;
+    let rest = crate::rig::rest_pose(region);
     ui.horizontal(|ui| {
         ui.strong("Poses");
         if ui
@@ -163,46 +150,38 @@ fn poses_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
             .on_hover_text("Add a pose at the current slider values (Ctrl+P)")
             .clicked()
         {
-            add_pose_at_current(app, &ctx);
+            commands.push(Command::AddPoseHere);
         }
     });
-    let weights = app
-        .evaluations
-        .get(r)
-        .and_then(|e| e.as_ref())
-        .map(|e| e.weights.clone());
-    let sample_pose: Vec<usize> = app
-        .driver()
-        .and_then(|d| d.evaluator().regions.get(r))
-        .map(|s| s.sample_pose.clone())
-        .unwrap_or_default();
-    let sample_of_pose = |p: usize| sample_pose.iter().position(|&x| x == p);
+    let evaluation = derived.evaluation(r);
+    let sample_pose: &[usize] = derived.space(r).map_or(&[], |s| &s.sample_pose);
+    let weight_of = |p: usize| {
+        sample_pose
+            .iter()
+            .position(|&x| x == p)
+            .and_then(|s| evaluation.map(|e| e.weights.get(s)))
+            .unwrap_or(0.0)
+    };
     egui::Grid::new("poses")
-        .num_columns(4)
+        .num_columns(5)
         .striped(true)
         .show(ui, |ui| {
             for (p, pose) in region.poses.iter().enumerate() {
+                let names = || (region.name.clone(), pose.name.clone());
                 let mut enabled = pose.enabled;
                 if ui
                     .checkbox(&mut enabled, "")
                     .on_hover_text("Take part in the interpolation")
                     .changed()
                 {
-                    app.edit(
-                        &ctx,
-                        if enabled {
-                            "enable pose"
-                        } else {
-                            "disable pose"
-                        },
-                        |project| {
-                            project.regions[r].poses[p].enabled = enabled;
-                        },
-                    );
+                    let (region, pose) = names();
+                    commands.push(Command::SetPoseEnabled {
+                        region,
+                        pose,
+                        enabled,
+                    });
                 }
-                let weight = sample_of_pose(p)
-                    .and_then(|s| weights.as_ref().map(|w| w.get(s)))
-                    .unwrap_or(0.0);
+                let weight = weight_of(p);
                 let mut text = RichText::new(&pose.name);
                 if weight > 0.0 {
                     text = text.strong();
@@ -210,43 +189,16 @@ fn poses_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
                 if !pose.enabled {
                     text = text.weak();
                 }
-                let label = ui.selectable_label(app.selected_pose == Some(p), text);
+                let label = ui
+                    .selectable_label(doc.selected_pose == Some(p), text)
+                    .on_hover_text("Click to select, double-click to go to the pose");
                 if label.clicked() {
-                    app.selected_pose = Some(p);
+                    commands.push(Command::SelectPose(Some(p)));
                 }
                 if label.double_clicked() {
-                    go_to_pose(app, r, p);
+                    commands.push(Command::GoToPose { region: r, pose: p });
                 }
-                label.context_menu(|ui| {
-                    if ui.button("Go to pose").clicked() {
-                        go_to_pose(app, r, p);
-                        ui.close();
-                    }
-                    if ui.button("Move pose to the current values").clicked() {
-                        let values = app.values.get(r).cloned().unwrap_or_default();
-                        app.edit(&ctx, "update pose", |project| {
-                            project.regions[r].poses[p].values = values
-                        });
-                        ui.close();
-                    }
-                    if ui.button("Rename…").clicked() {
-                        app.modal = Some(Modal::RenamePose(r, p, pose.name.clone()));
-                        ui.close();
-                    }
-                    if ui.button("Set as rest pose").clicked() {
-                        let name = pose.name.clone();
-                        app.edit(&ctx, "set rest pose", |project| {
-                            project.regions[r].settings.rest_pose = Some(name)
-                        });
-                        ui.close();
-                    }
-                    if ui.button("Delete").clicked() {
-                        app.edit(&ctx, "delete pose", |project| {
-                            project.regions[r].poses.remove(p);
-                        });
-                        ui.close();
-                    }
-                });
+                label.context_menu(|ui| pose_actions_ui(ui, region, r, p, commands));
                 let shape = pose.shape.clone().unwrap_or_else(|| {
                     if Some(p) == rest {
                         "rest".into()
@@ -259,64 +211,87 @@ fn poses_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
                     .on_hover_text("Assign the shape this pose turns on")
                     .clicked()
                 {
-                    app.modal = Some(Modal::PickShape(r, p, String::new()));
+                    let (region, pose) = names();
+                    commands.push(Command::Dialog(DialogRequest::PickShape { region, pose }));
                 }
                 ui.label(if weight > 0.0 {
                     format!("{weight:.3}")
                 } else {
                     String::new()
                 });
+                ui.menu_button("…", |ui| pose_actions_ui(ui, region, r, p, commands))
+                    .response
+                    .on_hover_text("Go to, rename, set as rest, delete…");
                 ui.end_row();
             }
         });
+    if let Some(p) = doc.selected_pose
+        && let Some(pose) = region.poses.get(p)
+    {
+        ui.horizontal_wrapped(|ui| {
+            ui.label(RichText::new(&pose.name).strong());
+            pose_buttons_ui(ui, region, r, p, commands);
+        });
+    }
 }
 
-/// Moves the sliders to a pose.
-pub fn go_to_pose(app: &mut EditorApp, r: usize, p: usize) {
-    let Some(values) = app
-        .doc
-        .project
-        .regions
-        .get(r)
-        .and_then(|reg| reg.poses.get(p))
-        .map(|x| x.values.clone())
-    else {
+/// The actions on pose `p` as buttons (the row's menu and the selected pose's bar).
+fn pose_buttons_ui(
+    ui: &mut egui::Ui,
+    region: &Region,
+    r: usize,
+    p: usize,
+    commands: &mut Commands,
+) {
+    let Some(pose) = region.poses.get(p) else {
         return;
     };
-    for (d, v) in values.into_iter().enumerate() {
-        app.set_value(r, d, v);
+    let names = || (region.name.clone(), pose.name.clone());
+    if ui
+        .button("Go to")
+        .on_hover_text("Move the sliders to this pose")
+        .clicked()
+    {
+        commands.push(Command::GoToPose { region: r, pose: p });
     }
-    app.selected_pose = Some(p);
+    if ui
+        .button("Move here")
+        .on_hover_text("Move this pose to the current slider values")
+        .clicked()
+    {
+        let (region, pose) = names();
+        commands.push(Command::MovePoseHere { region, pose });
+    }
+    if ui.button("Rename…").clicked() {
+        let (region, pose) = names();
+        commands.push(Command::Dialog(DialogRequest::RenamePose { region, pose }));
+    }
+    if ui
+        .button("Set rest")
+        .on_hover_text("Make this the rest pose: the pose the shapes are measured from")
+        .clicked()
+    {
+        let (region, pose) = names();
+        commands.push(Command::SetRestPose { region, pose });
+    }
+    // The slot for "Sculpt this pose…" (issue 10) goes here.
+    if ui.button("Delete").clicked() {
+        let (region, pose) = names();
+        commands.push(Command::DeletePose { region, pose });
+    }
 }
 
-/// Adds a pose of the selected region at the current slider values (refused if one is already there).
-pub fn add_pose_at_current(app: &mut EditorApp, ctx: &egui::Context) {
-    let r = app.region;
-    let Some(region) = app.doc.project.regions.get(r) else {
-        return;
-    };
-    let values = app
-        .values
-        .get(r)
-        .cloned()
-        .unwrap_or_else(|| region.default_values());
-    if let Some(same) = region.poses.iter().find(|p| p.values == values) {
-        app.error(format!("pose \"{}\" is already at these values", same.name));
-        return;
+/// The actions on pose `p` in a menu; each closes the menu.
+fn pose_actions_ui(
+    ui: &mut egui::Ui,
+    region: &Region,
+    r: usize,
+    p: usize,
+    commands: &mut Commands,
+) {
+    let before = commands.len();
+    pose_buttons_ui(ui, region, r, p, commands);
+    if commands.len() > before {
+        ui.close();
     }
-    let pose = Pose {
-        name: fresh_pose_name(&region.poses),
-        values,
-        shape: None,
-        enabled: true,
-    };
-    app.edit(ctx, "add pose", |project| {
-        project.regions[r].poses.push(pose)
-    });
-    app.selected_pose = app
-        .doc
-        .project
-        .regions
-        .get(r)
-        .map(|reg| reg.poses.len() - 1);
 }

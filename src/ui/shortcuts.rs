@@ -1,78 +1,36 @@
-//! Keyboard shortcuts and the help window that lists them.
+//! Keyboard shortcuts, read from [`Command::shortcut`], and the Help window that lists them with the
+//! mouse gestures.
 
-use super::app::EditorApp;
-use super::jobs::DialogPurpose;
-use egui::{Key, KeyboardShortcut, Modifiers};
+use super::command::{Command, Commands, GESTURES};
 
-/// Every shortcut, as shown in the help window.
-pub const SHORTCUTS: [(&str, &str); 14] = [
-    ("Ctrl+O", "Open a project or mesh"),
-    ("Ctrl+S", "Save"),
-    ("Ctrl+Shift+S", "Save as"),
-    ("Ctrl+Z", "Undo"),
-    ("Ctrl+Shift+Z, Ctrl+Y", "Redo"),
-    ("Ctrl+P", "Add a pose at the current values"),
-    ("F", "Frame the mesh"),
-    ("Home", "Reset the view"),
-    ("W", "Wireframe"),
-    ("H", "Heat map of the correctives"),
-    ("K", "Skeleton"),
-    (
-        "Left drag / right drag / wheel",
-        "Orbit / pan / zoom the viewport",
-    ),
-    ("Double-click a slider", "Reset the DOF"),
-    ("F1", "This help"),
-];
-
-/// Applies the shortcuts pressed this frame (single keys only when no text field has focus).
-pub fn handle(app: &mut EditorApp, ctx: &egui::Context) {
-    let shortcut = |modifiers, key| {
-        ctx.input_mut(|i| i.consume_shortcut(&KeyboardShortcut::new(modifiers, key)))
-    };
-    let shift_command = Modifiers::COMMAND | Modifiers::SHIFT;
-    if shortcut(shift_command, Key::Z) || shortcut(Modifiers::COMMAND, Key::Y) {
-        app.redo(ctx);
-    }
-    if shortcut(Modifiers::COMMAND, Key::Z) {
-        app.undo(ctx);
-    }
-    if shortcut(shift_command, Key::S) {
-        app.save_as(ctx);
-    }
-    if shortcut(Modifiers::COMMAND, Key::S) {
-        app.save(ctx);
-    }
-    if shortcut(Modifiers::COMMAND, Key::O) {
-        app.file_dialog(ctx, DialogPurpose::Open);
-    }
-    if shortcut(Modifiers::COMMAND, Key::P) {
-        super::regions::add_pose_at_current(app, ctx);
-    }
-    if shortcut(Modifiers::NONE, Key::F1) {
-        app.show_help = !app.show_help;
-    }
-    if ctx.egui_wants_keyboard_input() || app.modal.is_some() {
-        return;
-    }
-    if shortcut(Modifiers::NONE, Key::F) {
-        app.viewport.frame_all();
-    }
-    if shortcut(Modifiers::NONE, Key::Home) {
-        app.viewport.reset_view();
-    }
-    if shortcut(Modifiers::NONE, Key::W) {
-        app.viewport.view.wireframe = !app.viewport.view.wireframe;
-    }
-    if shortcut(Modifiers::NONE, Key::H) {
-        app.viewport.view.heatmap = !app.viewport.view.heatmap;
-    }
-    if shortcut(Modifiers::NONE, Key::K) {
-        app.viewport.view.skeleton = !app.viewport.view.skeleton;
+/// Turns the shortcuts pressed this frame into commands (single keys only when no text field has the
+/// keyboard and no dialog is open).
+pub fn collect_shortcuts(ctx: &egui::Context, dialog_open: bool, commands: &mut Commands) {
+    let plain_keys_allowed = !ctx.egui_wants_keyboard_input() && !dialog_open;
+    // With more modifiers first, so that Ctrl+Shift+Z is not taken for Ctrl+Z.
+    let mut listed: Vec<&Command> = Command::listed()
+        .filter(|c| c.shortcut().is_some())
+        .collect();
+    listed.sort_by_key(|c| {
+        std::cmp::Reverse(c.shortcut().map_or(0, |s| {
+            u8::from(s.modifiers.shift) + u8::from(s.modifiers.command || s.modifiers.ctrl)
+        }))
+    });
+    for command in listed {
+        if command.is_plain_key() && !plain_keys_allowed {
+            continue;
+        }
+        let pressed = [command.shortcut(), command.alternative_shortcut()]
+            .into_iter()
+            .flatten()
+            .any(|s| ctx.input_mut(|i| i.consume_shortcut(&s)));
+        if pressed {
+            commands.push(command.clone());
+        }
     }
 }
 
-/// The list of shortcuts.
+/// The help window: every command with a shortcut, then the mouse gestures.
 pub fn help_window(ctx: &egui::Context, open: &mut bool) {
     egui::Window::new("Keyboard shortcuts")
         .open(open)
@@ -82,7 +40,19 @@ pub fn help_window(ctx: &egui::Context, open: &mut bool) {
                 .num_columns(2)
                 .striped(true)
                 .show(ui, |ui| {
-                    for (keys, what) in SHORTCUTS {
+                    for command in Command::listed() {
+                        let Some(shortcut) = command.shortcut() else {
+                            continue;
+                        };
+                        let mut keys = ctx.format_shortcut(&shortcut);
+                        if let Some(other) = command.alternative_shortcut() {
+                            keys = format!("{keys}, {}", ctx.format_shortcut(&other));
+                        }
+                        ui.monospace(keys);
+                        ui.label(command.label());
+                        ui.end_row();
+                    }
+                    for (keys, what) in GESTURES {
                         ui.monospace(keys);
                         ui.label(what);
                         ui.end_row();

@@ -1,18 +1,18 @@
 //! The bottom panel: the active weights of the selected region as labelled bars.
 
-use super::app::EditorApp;
+use super::derived::Derived;
+use super::document::Document;
 use crate::interp::Location;
 
 /// Labelled bars for the shapes that are on, heaviest first, and where the pose landed.
-pub fn weights_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let r = app.region;
-    let (Some(region), Some(Some(evaluation))) =
-        (app.doc.project.regions.get(r), app.evaluations.get(r))
+pub fn weights_ui(ui: &mut egui::Ui, doc: &Document, derived: &Derived) {
+    let r = doc.region;
+    let (Some(region), Some(evaluation)) = (doc.project.regions.get(r), derived.evaluation(r))
     else {
         ui.label("No weights: the region has no pose space yet.");
         return;
     };
-    let Some(space) = app.driver().and_then(|d| d.evaluator().regions.get(r)) else {
+    let Some(space) = derived.space(r) else {
         return;
     };
     let location = match evaluation.location {
@@ -24,7 +24,11 @@ pub fn weights_ui(app: &mut EditorApp, ui: &mut egui::Ui) {
     };
     ui.horizontal(|ui| {
         ui.strong(format!("Weights · {}", region.name));
-        ui.label(location);
+        ui.label(location).on_hover_text(
+            "The poses' DOF values are points; the editor joins them into simplices (triangles, \
+             tetrahedra, ...: a Delaunay triangulation). Inside one, the weights blend its corner \
+             poses; outside the hull of all poses, the editor extrapolates from the nearest face.",
+        );
     });
     let mut entries: Vec<(usize, f64)> = evaluation.weights.entries().to_vec();
     entries.sort_by(|a, b| b.1.total_cmp(&a.1));

@@ -3,6 +3,9 @@
 // A failing unwrap is how a test fails; tests print the figures they measure.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::print_stderr)]
 
+mod commands;
+mod dialogs;
+mod files;
 mod pose_space;
 mod recovery;
 mod session;

@@ -23,7 +23,7 @@ fn without_a_gpu_the_editor_draws_with_the_cpu_and_says_so() {
     let mut harness = editor(config.path().to_owned(), false);
     harness.run_steps(3);
     assert!(matches!(
-        harness.state().viewport.backend(),
+        harness.state().views.viewport.backend(),
         Backend::Cpu(_)
     ));
     harness.get_by_label_contains("no GPU adapter");
@@ -32,9 +32,9 @@ fn without_a_gpu_the_editor_draws_with_the_cpu_and_says_so() {
         .get_by_role_and_label(Role::Slider, "elbow_flex")
         .set_value_accesskit(90.0);
     harness.run_steps(3);
-    assert_eq!(harness.state().values[0][2], 90.0);
+    assert_eq!(harness.state().doc.values[0][2], 90.0);
     assert!(
-        !harness.state().evaluations[0]
+        !harness.state().derived.evaluations[0]
             .as_ref()
             .unwrap()
             .weights

@@ -27,7 +27,7 @@ fn settle(harness: &mut Harness<'static, EditorApp>) {
     loop {
         harness.run_steps(2);
         let state = harness.state();
-        let idle = !state.is_busy() && !state.pose_space.is_computing();
+        let idle = !state.is_busy() && !state.views.pose_space.is_computing();
         if idle || started.elapsed() > Duration::from_secs(30) {
             break;
         }
@@ -48,7 +48,11 @@ fn weight_of_pose(app: &EditorApp, pose: &str) -> f64 {
     let p = region.poses.iter().position(|x| x.name == pose).unwrap();
     let space = &app.driver().unwrap().evaluator().regions[0];
     let sample = space.sample_pose.iter().position(|&x| x == p).unwrap();
-    app.evaluations[0].as_ref().unwrap().weights.get(sample)
+    app.derived.evaluations[0]
+        .as_ref()
+        .unwrap()
+        .weights
+        .get(sample)
 }
 
 #[test]
@@ -58,7 +62,7 @@ fn moving_a_slider_changes_the_weights() {
     assert!((weight_of_pose(harness.state(), "rest") - 1.0).abs() < 1e-12);
     set_slider(&mut harness, "elbow_flex", 90.0);
     harness.run_steps(3);
-    assert_eq!(harness.state().values[0][2], 90.0);
+    assert_eq!(harness.state().doc.values[0][2], 90.0);
     assert!((weight_of_pose(harness.state(), "elbow_90") - 1.0).abs() < 1e-12);
     set_slider(&mut harness, "elbow_flex", 45.0);
     harness.run_steps(3);
@@ -81,9 +85,9 @@ fn the_pose_option_opens_the_editor_posed_and_names_a_bad_setting() {
         .wgpu()
         .build_eframe(|cc| EditorApp::new(cc, options));
     settle(&mut harness);
-    assert_eq!(harness.state().values[0][2], 90.0);
+    assert_eq!(harness.state().doc.values[0][2], 90.0);
     assert!((weight_of_pose(harness.state(), "elbow_90") - 1.0).abs() < 1e-12);
-    let messages = &harness.state().messages;
+    let messages = &harness.state().views.messages;
     assert!(
         messages.iter().any(|m| m.error
             && m.text.contains("arm/wrist=10")
@@ -174,6 +178,7 @@ fn a_broken_project_shows_an_error_naming_the_file() {
         "the demo stays open"
     );
     let message = app
+        .views
         .messages
         .iter()
         .find(|m| m.error)
@@ -206,7 +211,7 @@ fn the_editor_renders_the_demo_with_wgpu() {
         colours.len()
     );
     assert!(matches!(
-        harness.state().viewport.backend(),
+        harness.state().views.viewport.backend(),
         posespace::ui::Backend::Gpu(_)
     ));
     // The status bar's timings change from run to run: allow that much text to differ. Regenerate the
@@ -235,6 +240,7 @@ fn the_selected_region_exports_for_a_runtime() {
     assert!(
         harness
             .state()
+            .views
             .messages
             .iter()
             .any(|m| m.error && m.text.contains("no/such/dir"))
@@ -274,7 +280,7 @@ fn taking_the_suggested_pose_raises_the_coverage() {
     assert_eq!(poses.last().map(|p| p.name.as_str()), Some("suggested"));
     let suggested = poses.last().unwrap().values.clone();
     // The sliders went to the new pose, and it is a sample now: its weight is 1.
-    assert_eq!(harness.state().values[0], suggested);
+    assert_eq!(harness.state().doc.values[0], suggested);
     assert!((weight_of_pose(harness.state(), "suggested") - 1.0).abs() < 1e-12);
     let after = coverage_fraction(&mut harness);
     assert!(after > before + 0.01, "coverage {before} -> {after}");
