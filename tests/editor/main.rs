@@ -6,6 +6,7 @@
 mod commands;
 mod dialogs;
 mod files;
+mod imports;
 mod pose_space;
 mod recovery;
 mod session;
