@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::app::EditorApp;
+use super::document::Document;
 use crate::mesh::obj::write_obj;
 use crate::mesh::{deform, posed_meshes};
 use crate::rig::PoseDriver;
@@ -30,68 +30,36 @@ pub fn sculpt_file(project: &Path, region: &str, pose: &str) -> PathBuf {
     project.with_file_name(format!("{stem}.{}.{}.obj", clean(region), clean(pose)))
 }
 
-/// Writes pose `(r, p)` of the open project as posed OBJ beside the project file and says where, or
-/// says why it cannot (an unsaved project has no folder to write beside).
-pub fn sculpt_this_pose(app: &mut EditorApp, r: usize, p: usize) -> Option<PathBuf> {
-    let Some(project_path) = app.doc.path.clone() else {
-        app.error("Save the project first: the posed mesh to sculpt is written beside it.");
-        return None;
+/// Writes pose `pose` of region `region` of the open document as posed OBJ beside the project file
+/// and returns the note that says where and what to run next; or why it cannot (an unsaved project
+/// has no folder to write beside, a name that is gone, a write that failed).
+pub fn write_sculpt_file(doc: &Document, region: &str, pose: &str) -> Result<String, String> {
+    let Some(project_path) = doc.path.clone() else {
+        return Err(
+            "Save the project first: the posed mesh to sculpt is written beside it.".into(),
+        );
     };
-    let project = &app.doc.project;
-    let (Some(region), Some(pose)) = (
-        project.regions.get(r),
-        project.regions.get(r).and_then(|reg| reg.poses.get(p)),
-    ) else {
-        return None;
-    };
-    let path = sculpt_file(&project_path, &region.name, &pose.name);
-    let label = format!("{}/{}", region.name, pose.name);
-    let asset = &app.doc.asset;
-    let bytes = match PoseDriver::new(project, asset) {
-        Ok(mut driver) => {
-            let (scene_pose, _) = driver.pose(project, asset, &pose_values(project, r, p));
-            write_obj(&posed_meshes(asset, &deform(asset, &scene_pose))).into_bytes()
-        }
-        Err(e) => {
-            app.error(format!("Cannot pose {label}: {e}"));
-            return None;
-        }
-    };
-    match crate::fileio::write_atomically(&path, &bytes, false) {
-        Ok(()) => {
-            app.note(format!(
-                "Wrote {} (pose {label}). Sculpt it keeping the vertex order, then run: posespace sculpt {} --pose {label} --mesh {}",
-                path.display(),
-                project_path.display(),
-                path.display()
-            ));
-            Some(path)
-        }
-        Err(e) => {
-            app.error(format!("{}: cannot write: {e}", path.display()));
-            None
-        }
-    }
-}
-
-/// "Sculpt the current pose…": adds a pose of the selected region at the current slider values, then
-/// [`sculpt_this_pose`] on it. Nothing is written when no pose could be added (one is already there).
-pub fn sculpt_current_pose(app: &mut EditorApp, ctx: &egui::Context) -> Option<PathBuf> {
-    let r = app.region;
-    let before = app
-        .doc
-        .project
+    let project = &doc.project;
+    let label = format!("{region}/{pose}");
+    let (r, p) = project
         .regions
-        .get(r)
-        .map_or(0, |reg| reg.poses.len());
-    super::regions::add_pose_at_current(app, ctx);
-    let after = app
-        .doc
-        .project
-        .regions
-        .get(r)
-        .map_or(0, |reg| reg.poses.len());
-    (after > before)
-        .then(|| sculpt_this_pose(app, r, before))
-        .flatten()
+        .iter()
+        .enumerate()
+        .find(|(_, reg)| reg.name == region)
+        .and_then(|(r, reg)| Some((r, reg.poses.iter().position(|x| x.name == pose)?)))
+        .ok_or_else(|| format!("there is no pose {label} any more"))?;
+    let path = sculpt_file(&project_path, region, pose);
+    let asset = &doc.asset;
+    let mut driver =
+        PoseDriver::new(project, asset).map_err(|e| format!("Cannot pose {label}: {e}"))?;
+    let (scene_pose, _) = driver.pose(project, asset, &pose_values(project, r, p));
+    let bytes = write_obj(&posed_meshes(asset, &deform(asset, &scene_pose))).into_bytes();
+    crate::fileio::write_atomically(&path, &bytes, false)
+        .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    Ok(format!(
+        "Wrote {} (pose {label}). Sculpt it keeping the vertex order, then run: posespace sculpt {} --pose {label} --mesh {}",
+        path.display(),
+        project_path.display(),
+        path.display()
+    ))
 }

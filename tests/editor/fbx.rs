@@ -47,7 +47,7 @@ fn settle(harness: &mut Harness<'static, EditorApp>) {
     loop {
         harness.run_steps(2);
         let state = harness.state();
-        if (!state.is_busy() && !state.pose_space.is_computing())
+        if (!state.is_busy() && !state.views.pose_space.is_computing())
             || started.elapsed() > Duration::from_secs(60)
         {
             break;
@@ -59,7 +59,8 @@ fn settle(harness: &mut Harness<'static, EditorApp>) {
 }
 
 fn errors(app: &EditorApp) -> Vec<String> {
-    app.messages
+    app.views
+        .messages
         .iter()
         .filter(|m| m.error)
         .map(|m| m.text.clone())

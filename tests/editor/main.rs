@@ -4,7 +4,11 @@
 // A failing unwrap is how a test fails; tests print the figures they measure.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::print_stderr)]
 
+mod commands;
+mod dialogs;
 mod fbx;
+mod files;
+mod imports;
 mod labels;
 mod pose_space;
 mod recovery;

@@ -13,7 +13,7 @@ fn settle(harness: &mut Harness<'static, EditorApp>) {
     loop {
         harness.run_steps(2);
         let state = harness.state();
-        if (!state.is_busy() && !state.pose_space.is_computing())
+        if (!state.is_busy() && !state.views.pose_space.is_computing())
             || started.elapsed() > Duration::from_secs(30)
         {
             break;
@@ -44,8 +44,8 @@ fn sculpt_the_current_pose_adds_it_and_writes_the_posed_obj_beside_the_project()
     settle(&mut harness);
     assert_eq!(harness.state().doc.path.as_deref(), Some(path.as_path()));
     let poses_before = harness.state().doc.project.regions[0].poses.len();
-    harness.state_mut().set_value(0, 0, 45.0);
-    harness.state_mut().set_value(0, 2, 30.0);
+    harness.state_mut().doc.set_value(0, 0, 45.0);
+    harness.state_mut().doc.set_value(0, 2, 30.0);
     settle(&mut harness);
     harness.get_by_label("Edit").click();
     harness.run_steps(2);
@@ -70,4 +70,73 @@ fn sculpt_the_current_pose_adds_it_and_writes_the_posed_obj_beside_the_project()
     // The editor says where it went.
     let shown = obj.display().to_string();
     harness.get_by_label_contains(&shown);
+}
+
+#[test]
+fn sculpt_on_the_selected_pose_writes_that_pose_and_an_unsaved_project_is_told_to_save() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("demo_arm.glb"),
+        posespace::demo::DEMO_MESH_GLB,
+    )
+    .unwrap();
+    let path = dir.path().join("arm.json");
+    std::fs::write(&path, posespace::demo::DEMO_PROJECT_JSON).unwrap();
+    let options = EditorOptions {
+        config_dir: Some(tempfile::tempdir().unwrap().keep()),
+        file: Some(path.clone()),
+        ..EditorOptions::default()
+    };
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1440.0, 880.0))
+        .build_eframe(|cc| EditorApp::new(cc, options));
+    settle(&mut harness);
+    let (name, poses) = {
+        let region = &harness.state().doc.project.regions[0];
+        (region.poses[1].name.clone(), region.poses.len())
+    };
+    harness.state_mut().doc.selected_pose = Some(1);
+    settle(&mut harness);
+    harness.get_by_label("Sculpt…").click();
+    settle(&mut harness);
+    assert_eq!(
+        harness.state().doc.project.regions[0].poses.len(),
+        poses,
+        "sculpting a pose that exists adds none"
+    );
+    let obj = sculpt_file(&path, "arm", &name);
+    assert_eq!(
+        posespace::mesh::obj::read_obj(&obj)
+            .unwrap()
+            .positions
+            .len(),
+        3410
+    );
+
+    // The built-in demo has no file to write beside: the editor says so and writes nothing.
+    let mut demo = Harness::builder()
+        .with_size(egui::vec2(1440.0, 880.0))
+        .build_eframe(|cc| {
+            EditorApp::new(
+                cc,
+                EditorOptions {
+                    config_dir: Some(tempfile::tempdir().unwrap().keep()),
+                    ..EditorOptions::default()
+                },
+            )
+        });
+    settle(&mut demo);
+    demo.state_mut().doc.selected_pose = Some(1);
+    settle(&mut demo);
+    demo.get_by_label("Sculpt…").click();
+    settle(&mut demo);
+    assert!(
+        demo.state()
+            .views
+            .messages
+            .iter()
+            .any(|m| m.error && m.text.contains("Save the project first")),
+        "{:?}",
+        demo.state().views.messages
+    );
 }
