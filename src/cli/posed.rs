@@ -4,7 +4,8 @@
 use super::{CliError, load_project_or_demo};
 use crate::mesh::obj::{ObjMesh, write_obj};
 use crate::mesh::{
-    MeshAsset, ScenePose, deform, posed_asset, posed_control_points, posed_meshes, write_glb,
+    MeshAsset, ScenePose, deform, posed_asset, posed_control_points, posed_file_meshes,
+    posed_meshes, write_glb,
 };
 use crate::rig::{LoadedProject, PoseDriver};
 use std::path::{Path, PathBuf};
@@ -85,7 +86,7 @@ pub fn posed_bytes(
 ) -> Result<Vec<u8>, CliError> {
     let scene = deform(asset, pose);
     match format {
-        PosedFormat::Obj => Ok(write_obj(&posed_meshes(asset, &scene)).into_bytes()),
+        PosedFormat::Obj => Ok(write_obj(&posed_file_meshes(asset, &scene)).into_bytes()),
         PosedFormat::Glb => write_glb(&posed_asset(asset, &scene))
             .map_err(|e| CliError::internal(format!("cannot write the posed mesh: {e}"))),
     }

@@ -51,7 +51,10 @@ pub use gltf_import::{import_gltf, import_gltf_slice};
 pub use mesh_file::{MESH_EXTENSIONS, import_mesh_file, is_fbx_file, is_mesh_file};
 pub use normals::area_weighted_normals;
 pub use pose::ScenePose;
-pub use posed::{mesh_vertex_ranges, posed_asset, posed_meshes};
+pub use posed::{
+    control_point_positions, file_point_count, mesh_vertex_ranges, posed_asset, posed_file_meshes,
+    posed_meshes,
+};
 pub use shapes::ShapeInfo;
 pub use skeleton::{Node, Skin, world_from_local};
 pub use source::{ControlPointMap, ShapeChannel, SourceInfo, key_weights};

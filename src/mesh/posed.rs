@@ -73,6 +73,97 @@ pub fn posed_meshes(asset: &MeshAsset, scene: &DeformedScene) -> Vec<ObjMesh> {
         .collect()
 }
 
+/// Every mesh of `asset` as posed in `scene`, laid out as the file it came from: a mesh with a
+/// control-point map (FBX) as its control points, in the file's units and axes, with the file's
+/// polygons (what Maya and Blender write as OBJ, and so what a sculpt made there looks like); any
+/// other mesh as [`posed_meshes`] writes it. The layout [`control_point_positions`] reads back.
+pub fn posed_file_meshes(asset: &MeshAsset, scene: &DeformedScene) -> Vec<ObjMesh> {
+    let file_from_world = asset.source.file_from_world;
+    let mut meshes = posed_meshes(asset, scene);
+    for (m, out) in meshes.iter_mut().enumerate() {
+        let (Some(map), Some(mesh)) = (
+            asset.source.control_points.iter().find(|c| c.mesh == m),
+            asset.meshes.get(m),
+        ) else {
+            continue;
+        };
+        let mut points = vec![Vec3::ZERO; map.count];
+        let mut offset = 0;
+        for (primitive, cps) in mesh.primitives.iter().zip(&map.vertex_control_points) {
+            for (v, &cp) in cps.iter().enumerate() {
+                if let (Some(slot), Some(&p)) =
+                    (points.get_mut(cp as usize), out.positions.get(offset + v))
+                {
+                    *slot = file_from_world.map_or(p, |f| f.transform_point3(p));
+                }
+            }
+            offset += primitive.vertex_count();
+        }
+        *out = ObjMesh {
+            name: std::mem::take(&mut out.name),
+            positions: points,
+            polygons: map.polygons.clone(),
+            ..ObjMesh::default()
+        };
+    }
+    meshes
+}
+
+/// The asset's vertices (in [`mesh_vertex_ranges`] order, world space) from positions laid out as
+/// [`posed_file_meshes`] writes them, or `None` when the asset has no control-point map or `points`
+/// is not that many. A control point no vertex uses is ignored.
+pub fn control_point_positions(asset: &MeshAsset, points: &[Vec3]) -> Option<Vec<Vec3>> {
+    if asset.source.control_points.is_empty() || points.len() != file_point_count(asset) {
+        return None;
+    }
+    let world_from_file = asset.source.file_from_world.map(|m| m.inverse());
+    let mut out = Vec::new();
+    let mut start = 0;
+    for (m, mesh) in asset.meshes.iter().enumerate() {
+        match asset.source.control_points.iter().find(|c| c.mesh == m) {
+            Some(map) => {
+                let block = points.get(start..start + map.count)?;
+                for (primitive, cps) in mesh.primitives.iter().zip(&map.vertex_control_points) {
+                    if cps.len() != primitive.vertex_count() {
+                        return None;
+                    }
+                    for &cp in cps {
+                        let p = *block.get(cp as usize)?;
+                        out.push(world_from_file.map_or(p, |w| w.transform_point3(p)));
+                    }
+                }
+                start += map.count;
+            }
+            None => {
+                let count: usize = mesh.primitives.iter().map(Primitive::vertex_count).sum();
+                out.extend_from_slice(points.get(start..start + count)?);
+                start += count;
+            }
+        }
+    }
+    Some(out)
+}
+
+/// How many points [`posed_file_meshes`] writes: control points for a mapped mesh, vertices else.
+pub fn file_point_count(asset: &MeshAsset) -> usize {
+    asset
+        .meshes
+        .iter()
+        .enumerate()
+        .map(|(m, mesh)| {
+            asset
+                .source
+                .control_points
+                .iter()
+                .find(|c| c.mesh == m)
+                .map_or_else(
+                    || mesh.primitives.iter().map(Primitive::vertex_count).sum(),
+                    |map| map.count,
+                )
+        })
+        .sum()
+}
+
 /// The posed meshes as an unskinned asset (one root node per mesh, no shapes, no skins), for the
 /// glb writer: what a viewer shows of the pose.
 pub fn posed_asset(asset: &MeshAsset, scene: &DeformedScene) -> MeshAsset {

@@ -208,7 +208,15 @@ fn list_vertices(vertices: &[usize]) -> String {
 
 /// The sculpt's positions from an OBJ file, in the asset's vertex order, after checking the vertex
 /// count (per mesh and per object) and, where the file has faces, that they are the mesh's triangles.
+///
+/// For a mesh read from FBX the file may also be laid out as Maya and Blender write it (and as
+/// `posespace posed` writes such a mesh): the control points in file order and units, with the
+/// file's polygons; they are mapped back onto the split vertices.
 pub fn sculpt_from_obj(asset: &MeshAsset, obj: &ObjData) -> Result<Vec<Vec3>, SculptError> {
+    if let Some(positions) = crate::mesh::control_point_positions(asset, &obj.positions) {
+        check_polygons(asset, obj)?;
+        return Ok(positions);
+    }
     let ranges = mesh_vertex_ranges(asset);
     let expected = ranges.last().map_or(0, |r| r.end);
     if obj.positions.len() != expected {
@@ -269,6 +277,65 @@ pub fn sculpt_from_obj(asset: &MeshAsset, obj: &ObjData) -> Result<Vec<Vec3>, Sc
         }
     }
     Ok(obj.positions.clone())
+}
+
+/// Where a control-point sculpt has faces, they must be the file's polygons (control-point layout,
+/// one block of points per mesh, as [`crate::mesh::posed_file_meshes`] writes them).
+fn check_polygons(asset: &MeshAsset, obj: &ObjData) -> Result<(), SculptError> {
+    if obj.faces.is_empty() {
+        return Ok(());
+    }
+    let mut expected: Vec<Vec<u32>> = Vec::new();
+    let mut start = 0u32;
+    for (m, mesh) in asset.meshes.iter().enumerate() {
+        match asset.source.control_points.iter().find(|c| c.mesh == m) {
+            Some(map) => {
+                expected.extend(
+                    map.polygons
+                        .iter()
+                        .map(|f| f.iter().map(|&i| i + start).collect()),
+                );
+                start += map.count as u32;
+            }
+            None => {
+                let mut base = start;
+                for primitive in &mesh.primitives {
+                    expected.extend(
+                        primitive
+                            .indices
+                            .chunks_exact(3)
+                            .map(|t| t.iter().map(|&i| i + base).collect()),
+                    );
+                    base += primitive.vertex_count() as u32;
+                }
+                start = base;
+            }
+        }
+    }
+    if obj.faces.len() != expected.len() {
+        return Err(SculptError::Order(format!(
+            "the sculpt has {} faces, the mesh's file has {}: its faces were changed (keep the topology, or leave the faces out)",
+            obj.faces.len(),
+            expected.len()
+        )));
+    }
+    let differs = obj
+        .faces
+        .iter()
+        .zip(&expected)
+        .position(|(f, e)| &f.vertices != e);
+    if let Some(k) = differs {
+        let face = &obj.faces[k];
+        return Err(SculptError::Order(format!(
+            "line {}: face {} is {:?}, the file's polygon {} is {:?}: the vertex order does not match the mesh; export the pose with `posespace posed` (or from the application the FBX came from) and keep its vertex order",
+            face.line,
+            k + 1,
+            face.vertices.iter().map(|i| i + 1).collect::<Vec<_>>(),
+            k + 1,
+            expected[k].iter().map(|i| i + 1).collect::<Vec<_>>()
+        )));
+    }
+    Ok(())
 }
 
 /// The sculpt's positions from an imported glTF (its meshes' stored positions, in mesh and primitive

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use super::document::Document;
 use crate::mesh::obj::write_obj;
-use crate::mesh::{deform, posed_meshes};
+use crate::mesh::{deform, posed_file_meshes};
 use crate::rig::PoseDriver;
 use crate::rig::sculpt::pose_values;
 
@@ -53,7 +53,7 @@ pub fn write_sculpt_file(doc: &Document, region: &str, pose: &str) -> Result<Str
     let mut driver =
         PoseDriver::new(project, asset).map_err(|e| format!("Cannot pose {label}: {e}"))?;
     let (scene_pose, _) = driver.pose(project, asset, &pose_values(project, r, p));
-    let bytes = write_obj(&posed_meshes(asset, &deform(asset, &scene_pose))).into_bytes();
+    let bytes = write_obj(&posed_file_meshes(asset, &deform(asset, &scene_pose))).into_bytes();
     crate::fileio::write_atomically(&path, &bytes, false)
         .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
     Ok(format!(

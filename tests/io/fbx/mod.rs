@@ -8,4 +8,5 @@ mod frames;
 mod gpu;
 mod hostile;
 mod models;
+mod sculpt;
 mod support;
