@@ -2,6 +2,7 @@
 //! closes or follows its pose (the crash sequences of issue 12).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use crate::support::settle;
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -45,17 +46,6 @@ fn poses(harness: &Harness<'static, EditorApp>) -> Vec<String> {
 }
 
 /// Waits for the background open to finish.
-fn settle(harness: &mut Harness<'static, EditorApp>) {
-    for _ in 0..500 {
-        harness.run_steps(1);
-        if !harness.state().is_busy() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
-    harness.run_steps(3);
-}
-
 #[test]
 fn picking_a_shape_after_undoing_the_new_pose_does_not_crash() {
     let mut harness = editor();

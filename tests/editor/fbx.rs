@@ -3,8 +3,8 @@
 //! itself opens as a project without regions.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::print_stderr)]
 
+use crate::support::settle;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -40,22 +40,6 @@ fn editor(file: &Path) -> Harness<'static, EditorApp> {
         .with_size(egui::vec2(1440.0, 880.0))
         .wgpu()
         .build_eframe(|cc| EditorApp::new(cc, options))
-}
-
-fn settle(harness: &mut Harness<'static, EditorApp>) {
-    let started = Instant::now();
-    loop {
-        harness.run_steps(2);
-        let state = harness.state();
-        if (!state.is_busy() && !state.views.pose_space.is_computing())
-            || started.elapsed() > Duration::from_secs(60)
-        {
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    eprintln!("settled in {:?}", started.elapsed());
-    harness.run_steps(2);
 }
 
 fn errors(app: &EditorApp) -> Vec<String> {

@@ -2,6 +2,7 @@
 //! XDG portal), the editor says so and offers its own browser, where Save as writes the file.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use crate::support::settle;
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -29,17 +30,6 @@ fn editor(in_app: bool) -> Harness<'static, EditorApp> {
 }
 
 /// Runs frames until the background dialog has answered.
-fn settle(harness: &mut Harness<'static, EditorApp>) {
-    for _ in 0..300 {
-        harness.run_steps(1);
-        if !harness.state().is_busy() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
-    harness.run_steps(3);
-}
-
 /// Types `path` into the browser's path field (replacing what is there) and presses Enter.
 fn type_path(harness: &mut Harness<'static, EditorApp>, path: &std::path::Path) {
     harness.get_by_role(Role::TextInput).focus();

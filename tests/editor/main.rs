@@ -15,4 +15,5 @@ mod recovery;
 mod sculpt;
 mod session;
 mod slice;
+mod support;
 mod viewport;

@@ -2,26 +2,11 @@
 //! mesh posed there is written as OBJ beside the project, in the mesh's vertex order.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use crate::support::settle;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use posespace::ui::sculpt_pose::sculpt_file;
 use posespace::ui::{EditorApp, EditorOptions};
-use std::time::{Duration, Instant};
-
-fn settle(harness: &mut Harness<'static, EditorApp>) {
-    let started = Instant::now();
-    loop {
-        harness.run_steps(2);
-        let state = harness.state();
-        if (!state.is_busy() && !state.views.pose_space.is_computing())
-            || started.elapsed() > Duration::from_secs(30)
-        {
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    harness.run_steps(2);
-}
 
 #[test]
 fn sculpt_the_current_pose_adds_it_and_writes_the_posed_obj_beside_the_project() {

@@ -2,6 +2,7 @@
 //! pose authoring, undo, saving and reloading, a broken file, a snapshot.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use crate::support::settle;
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -22,20 +23,6 @@ fn editor() -> Harness<'static, EditorApp> {
 }
 
 /// Runs frames until the editor's background work is done.
-fn settle(harness: &mut Harness<'static, EditorApp>) {
-    let started = Instant::now();
-    loop {
-        harness.run_steps(2);
-        let state = harness.state();
-        let idle = !state.is_busy() && !state.views.pose_space.is_computing();
-        if idle || started.elapsed() > Duration::from_secs(30) {
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    harness.run_steps(2);
-}
-
 /// Moves the slider of DOF `name` to `value`, as a screen reader would.
 fn set_slider(harness: &mut Harness<'static, EditorApp>, name: &str, value: f64) {
     harness
