@@ -176,6 +176,17 @@ impl EditorApp {
                     .unwrap_or_else(|| absolute(Path::new(".")));
                 Some(dir.join(format!("{name}.setup.json")))
             }
+            FilePurpose::ExportRig => {
+                let project = self
+                    .doc
+                    .path
+                    .clone()
+                    .unwrap_or_else(|| absolute(Path::new("rig.json")));
+                let stem = project
+                    .file_stem()
+                    .map_or_else(|| "rig".to_owned(), |s| s.to_string_lossy().into_owned());
+                Some(project.with_file_name(format!("{stem}.rig.glb")))
+            }
             _ => self.doc.path.clone(),
         };
         let unavailable = match self.options.native_dialog {
@@ -352,6 +363,36 @@ impl EditorApp {
                     "exported region \"{region}\" to {}",
                     path.display()
                 ));
+                true
+            }
+            Err(e) => {
+                self.error(e);
+                false
+            }
+        }
+    }
+
+    /// Writes the rig (mesh, skin, skeleton, every corrective the project uses as named morph
+    /// targets) as one binary glTF at `path`, as `posespace export --gltf` does; says where or why not.
+    pub fn export_rig(&mut self, path: &Path) -> bool {
+        let loaded = crate::rig::LoadedProject {
+            path: self
+                .doc
+                .path
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("untitled")),
+            project: self.doc.project.clone(),
+            asset: self.doc.asset.clone(),
+        };
+        let written = crate::rig::rig_gltf::rig_glb(&loaded, None)
+            .map_err(|e| format!("cannot export the rig: {e}"))
+            .and_then(|(bytes, _)| {
+                crate::fileio::write_atomically(path, &bytes, false)
+                    .map_err(|e| format!("{}: cannot write: {e}", path.display()))
+            });
+        match written {
+            Ok(()) => {
+                self.note(format!("exported the rig to {}", path.display()));
                 true
             }
             Err(e) => {

@@ -23,6 +23,7 @@ impl EditorApp {
                     self.choose_file(ctx, FilePurpose::ExportRegion);
                 }
             }
+            Command::ExportRig => self.choose_file(ctx, FilePurpose::ExportRig),
             Command::ToggleInAppFiles => self.views.in_app_files = !self.views.in_app_files,
             Command::Quit => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
             Command::Undo => {
@@ -240,6 +241,9 @@ impl EditorApp {
                 }
                 FilePurpose::ExportRegion => {
                     self.export_region(&path);
+                }
+                FilePurpose::ExportRig => {
+                    self.export_rig(&path);
                 }
             },
         }

@@ -21,12 +21,14 @@ pub enum FilePurpose {
     SaveAs,
     /// Choose where to write the selected region's setup for a runtime.
     ExportRegion,
+    /// Choose where to write the whole rig (mesh, skin, every corrective) as one binary glTF.
+    ExportRig,
 }
 
 impl FilePurpose {
     /// Whether the chooser names a file to write (else one to read).
     pub fn writes(self) -> bool {
-        matches!(self, Self::SaveAs | Self::ExportRegion)
+        matches!(self, Self::SaveAs | Self::ExportRegion | Self::ExportRig)
     }
 
     /// The chooser's title.
@@ -36,6 +38,7 @@ impl FilePurpose {
             Self::ImportMesh => "Import a mesh into this project",
             Self::SaveAs => "Save the project as",
             Self::ExportRegion => "Export the region setup to",
+            Self::ExportRig => "Export the rig as glTF to",
         }
     }
 
@@ -45,6 +48,7 @@ impl FilePurpose {
             Self::Open => &["json", "glb", "gltf", "fbx"],
             Self::ImportMesh => &["glb", "gltf", "fbx"],
             Self::SaveAs | Self::ExportRegion => &["json"],
+            Self::ExportRig => &["glb"],
         }
     }
 }
@@ -104,6 +108,8 @@ pub enum Command {
     SaveAs,
     /// Choose where to write the selected region's setup.
     ExportRegion,
+    /// Choose where to write the rig as one glTF (what `posespace export --gltf` writes).
+    ExportRig,
     /// Use the editor's own file browser instead of the desktop's dialog (toggle).
     ToggleInAppFiles,
     /// Close the editor (asks about unsaved changes first).
@@ -273,6 +279,7 @@ pub const MENUS: [(&str, &[Command]); 4] = [
             Command::Save,
             Command::SaveAs,
             Command::ExportRegion,
+            Command::ExportRig,
             Command::ToggleInAppFiles,
             Command::Quit,
         ],
@@ -324,6 +331,7 @@ impl Command {
             Self::Save => "Save",
             Self::SaveAs => "Save as…",
             Self::ExportRegion => "Export region setup…",
+            Self::ExportRig => "Export rig as glTF…",
             Self::ToggleInAppFiles => "Use the editor's own file browser",
             Self::Quit => "Quit",
             Self::Undo => "Undo",

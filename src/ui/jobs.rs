@@ -155,6 +155,7 @@ fn rfd_dialog(purpose: FilePurpose, suggested: Option<PathBuf>) -> Option<PathBu
         FilePurpose::ImportMesh => dialog.add_filter("glTF or FBX mesh", &["glb", "gltf", "fbx"]),
         FilePurpose::SaveAs => dialog.add_filter("posespace project", &["json"]),
         FilePurpose::ExportRegion => dialog.add_filter("region setup", &["json"]),
+        FilePurpose::ExportRig => dialog.add_filter("binary glTF", &["glb"]),
     };
     if let Some(path) = &suggested {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {

@@ -91,6 +91,38 @@ fn an_fbx_project_shows_its_blend_shapes_in_the_shape_picker() {
     harness.run_steps(3);
     let poses = &harness.state().doc.project.regions[0].poses;
     assert_eq!(poses[1].shape.as_deref(), Some("Sphere/Left"));
+
+    // File ▸ Export rig as glTF… writes the rig with the corrective just assigned as a named target.
+    let rig = dir.path().join("barbarian.rig.glb");
+    assert!(
+        harness.state_mut().export_rig(&rig),
+        "{:?}",
+        errors(harness.state())
+    );
+    let exported = posespace::mesh::import_gltf(&rig).unwrap();
+    let names: Vec<String> = exported.shapes().into_iter().map(|s| s.name).collect();
+    assert!(
+        names
+            .iter()
+            .any(|n| n.ends_with("Sphere/Left") || n == "Sphere/Left"),
+        "{names:?}"
+    );
+    assert_eq!(
+        exported
+            .meshes
+            .iter()
+            .filter(|m| !m.primitives.is_empty())
+            .count(),
+        harness
+            .state()
+            .doc
+            .asset
+            .meshes
+            .iter()
+            .filter(|m| m.primitives.iter().any(|p| !p.indices.is_empty()))
+            .count(),
+        "every mesh with triangles is in the rig"
+    );
 }
 
 #[test]
