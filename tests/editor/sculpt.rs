@@ -8,8 +8,12 @@ use egui_kittest::kittest::Queryable;
 use posespace::ui::sculpt_pose::sculpt_file;
 use posespace::ui::{EditorApp, EditorOptions};
 
-#[test]
-fn sculpt_the_current_pose_adds_it_and_writes_the_posed_obj_beside_the_project() {
+/// The demo saved in a fresh folder (`arm.json` beside `demo_arm.glb`), open in the editor.
+fn demo_on_disk() -> (
+    tempfile::TempDir,
+    std::path::PathBuf,
+    Harness<'static, EditorApp>,
+) {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(
         dir.path().join("demo_arm.glb"),
@@ -27,6 +31,13 @@ fn sculpt_the_current_pose_adds_it_and_writes_the_posed_obj_beside_the_project()
         .with_size(egui::vec2(1440.0, 880.0))
         .build_eframe(|cc| EditorApp::new(cc, options));
     settle(&mut harness);
+    (dir, path, harness)
+}
+
+#[test]
+fn sculpt_the_current_pose_adds_it_and_writes_the_posed_obj_beside_the_project() {
+    // `_dir` keeps the folder until the test ends.
+    let (_dir, path, mut harness) = demo_on_disk();
     assert_eq!(harness.state().doc.path.as_deref(), Some(path.as_path()));
     let poses_before = harness.state().doc.project.regions[0].poses.len();
     harness.state_mut().doc.set_value(0, 0, 45.0);
@@ -59,23 +70,8 @@ fn sculpt_the_current_pose_adds_it_and_writes_the_posed_obj_beside_the_project()
 
 #[test]
 fn sculpt_on_the_selected_pose_writes_that_pose_and_an_unsaved_project_is_told_to_save() {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("demo_arm.glb"),
-        posespace::demo::DEMO_MESH_GLB,
-    )
-    .unwrap();
-    let path = dir.path().join("arm.json");
-    std::fs::write(&path, posespace::demo::DEMO_PROJECT_JSON).unwrap();
-    let options = EditorOptions {
-        config_dir: Some(tempfile::tempdir().unwrap().keep()),
-        file: Some(path.clone()),
-        ..EditorOptions::default()
-    };
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1440.0, 880.0))
-        .build_eframe(|cc| EditorApp::new(cc, options));
-    settle(&mut harness);
+    // `_dir` keeps the folder until the test ends.
+    let (_dir, path, mut harness) = demo_on_disk();
     let (name, poses) = {
         let region = &harness.state().doc.project.regions[0];
         (region.poses[1].name.clone(), region.poses.len())
