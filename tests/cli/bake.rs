@@ -11,7 +11,7 @@ use posespace::rig::{Project, RigEvaluator, parse_project, pose_locals, retarget
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-use crate::cli_support;
+use crate::cli_support::{self, parse_csv};
 use cli_support::{assert_input_error, assert_success};
 
 fn bake(args: &[&str]) -> Output {
@@ -26,22 +26,6 @@ fn demo_in(dir: &Path, edit: impl FnOnce(&mut Project)) -> (PathBuf, Project) {
     std::fs::write(&path, project.to_json()).unwrap();
     std::fs::write(dir.join("demo_arm.glb"), DEMO_MESH_GLB).unwrap();
     (path, project)
-}
-
-/// The header and the numbers of the baked CSV.
-fn parse(text: &[u8]) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = String::from_utf8(text.to_vec()).unwrap();
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_owned)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
 }
 
 /// The engine's weight of every driven shape at `values` (one query per frame, no locator kept).
@@ -88,7 +72,7 @@ fn a_csv_animation_bakes_to_the_engine_weights() {
         anim.to_str().unwrap(),
     ]);
     assert_success(&out);
-    let (header, rows) = parse(&out.stdout);
+    let (header, rows) = parse_csv(&out.stdout);
     let mut expected_header = vec!["frame".to_owned()];
     expected_header.extend(project.driven_shapes());
     assert_eq!(header, expected_header);
@@ -142,7 +126,7 @@ fn a_dof_without_a_column_stays_at_its_default() {
         anim.to_str().unwrap(),
     ]);
     assert_success(&out);
-    let (_, rows) = parse(&out.stdout);
+    let (_, rows) = parse_csv(&out.stdout);
     for (i, row) in rows.iter().enumerate() {
         let [a, f, _] = dofs_at(i);
         let want = engine(&project, &[a, f, 100.0]);
@@ -320,7 +304,7 @@ fn a_gltf_clip_bakes_to_the_weights_of_its_known_dof_values() {
         "30",
     ]);
     assert_success(&out);
-    let (header, rows) = parse(&out.stdout);
+    let (header, rows) = parse_csv(&out.stdout);
     assert_eq!(header[1..], project.driven_shapes()[..]);
     assert_eq!(rows.len(), frames);
     for (i, row) in rows.iter().enumerate() {
@@ -342,7 +326,7 @@ fn a_gltf_clip_bakes_to_the_weights_of_its_known_dof_values() {
         "15",
     ]);
     assert_success(&half);
-    let (_, half_rows) = parse(&half.stdout);
+    let (_, half_rows) = parse_csv(&half.stdout);
     assert_eq!(half_rows.len(), frames.div_ceil(2));
     for (i, row) in half_rows.iter().enumerate() {
         for (a, b) in row[1..].iter().zip(&rows[2 * i][1..]) {

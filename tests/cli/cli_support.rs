@@ -36,3 +36,19 @@ pub fn assert_input_error(out: &Output, expected: &[&str]) {
         assert!(err.contains(e), "stderr {err:?} lacks {e:?}");
     }
 }
+
+/// The header and the numbers of a CSV that `bake` writes (`frame,<shape>,...`, one row per frame).
+pub fn parse_csv(bytes: &[u8]) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = String::from_utf8(bytes.to_vec()).unwrap();
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}

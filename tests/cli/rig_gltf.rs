@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::cli_support::{assert_success, posespace};
+use crate::cli_support::{assert_success, parse_csv, posespace};
 use posespace::mesh::{AnimatedProperty, MeshAsset, import_fbx, import_gltf};
 
 fn demo_project_file() -> PathBuf {
@@ -62,22 +62,6 @@ fn validate(file: &Path) {
     );
     let report: serde_json::Value = serde_json::from_str(summary.trim()).unwrap();
     assert_eq!(report["errors"], 0);
-}
-
-/// A CSV `frame,shape...` table: the header and the rows.
-fn parse_csv(bytes: &[u8]) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = String::from_utf8(bytes.to_vec()).unwrap();
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_owned)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
 }
 
 /// The exported clip's morph weights of shape `shape` at each of its keys.
