@@ -111,7 +111,7 @@ fn frames(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(6));
     for (name, file) in cases {
         let mut harness = editor(file, dir.path().join("config"));
-        let vertices = harness.state().doc.asset.vertex_count();
+        let vertices = harness.state().doc.asset().vertex_count();
         println!(
             "{name}: {vertices} vertices, {} regions",
             harness.state().doc.project.regions.len()

@@ -2,13 +2,9 @@
 //! corrective, saved in the project's sidecar of sculpted shapes.
 
 use super::{CliError, Output};
-use crate::mesh::obj::read_obj;
-use crate::rig::sculpt::{
-    SculptOptions, apply_sculpt, find_pose, invert_sculpt, sculpt_from_asset, sculpt_from_obj,
-};
+use crate::rig::sculpt::{SculptOptions, apply_sculpt, find_pose, invert_sculpt, read_sculpt};
 use crate::rig::{load_project, save_project};
-use glam::Vec3;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `posespace sculpt`.
 #[derive(Debug, clap::Args)]
@@ -31,31 +27,6 @@ pub struct SculptArgs {
     pub allow_singular: bool,
 }
 
-/// The sculpt's positions from an OBJ or glTF file, checked against `asset`; errors name the file.
-pub fn read_sculpt(asset: &crate::mesh::MeshAsset, path: &Path) -> Result<Vec<Vec3>, CliError> {
-    let at =
-        |e: crate::rig::sculpt::SculptError| CliError::input(format!("{}: {e}", path.display()));
-    let extension = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match extension.as_deref() {
-        Some("obj") => {
-            let obj = read_obj(path).map_err(|e| CliError::input(e.to_string()))?;
-            sculpt_from_obj(asset, &obj).map_err(at)
-        }
-        Some("glb" | "gltf") => {
-            let sculpt =
-                crate::mesh::import_gltf(path).map_err(|e| CliError::input(e.to_string()))?;
-            sculpt_from_asset(asset, &sculpt).map_err(at)
-        }
-        _ => Err(CliError::input(format!(
-            "{}: a sculpt must be .obj, .glb or .gltf",
-            path.display()
-        ))),
-    }
-}
-
 /// Runs the command; a one-line summary goes to `out`.
 pub fn run(args: &SculptArgs, out: &mut Output) -> Result<(), CliError> {
     let mut loaded = load_project(&args.project).map_err(|e| CliError::input(e.to_string()))?;
@@ -63,7 +34,7 @@ pub fn run(args: &SculptArgs, out: &mut Output) -> Result<(), CliError> {
         CliError::input(format!("{}: {e}", args.project.display()))
     };
     let target = find_pose(&loaded.project, &args.pose).map_err(project_at)?;
-    let sculpt = read_sculpt(&loaded.asset, &args.mesh)?;
+    let sculpt = read_sculpt(&loaded.asset, &args.mesh).map_err(CliError::input)?;
     let options = SculptOptions {
         shape: args.shape.clone(),
         allow_singular: args.allow_singular,

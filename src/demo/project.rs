@@ -42,5 +42,6 @@ pub fn demo_project() -> Result<LoadedProject, ProjectError> {
         path,
         project,
         asset,
+        source: None,
     })
 }

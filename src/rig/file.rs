@@ -195,8 +195,11 @@ pub struct LoadedProject {
     pub path: PathBuf,
     /// The project.
     pub project: Project,
-    /// The mesh it refers to.
+    /// The mesh it refers to, with the project's sculpted shapes merged in.
     pub asset: MeshAsset,
+    /// The mesh as its file has it, when the sculpted shapes changed it (`None`: the same as
+    /// `asset`). The editor keeps it so that undoing a sculpt restores the file's shape.
+    pub source: Option<MeshAsset>,
 }
 
 /// Reads a project and its mesh, and checks that every joint and shape it names exists. The problems
@@ -223,6 +226,7 @@ pub fn load_project(path: &Path) -> Result<LoadedProject, ProjectError> {
                 sculpted: Default::default(),
             },
             asset,
+            source: None,
         });
     }
     let text = read_text(path)?;
@@ -238,12 +242,14 @@ pub fn load_project(path: &Path) -> Result<LoadedProject, ProjectError> {
             });
         }
     };
+    let source = project.sculpted.file.is_some().then(|| asset.clone());
     load_sidecar(path, &mut project, &mut asset)?;
     check_against_mesh(path, &project, &asset)?;
     Ok(LoadedProject {
         path: path.to_owned(),
         project,
         asset,
+        source,
     })
 }
 

@@ -388,6 +388,31 @@ fn all_triangles(asset: &MeshAsset) -> Vec<[u32; 3]> {
     out
 }
 
+/// The sculpt's positions read from an OBJ or glTF file (`.obj`, `.glb`, `.gltf`) and checked
+/// against `asset` ([`sculpt_from_obj`], [`sculpt_from_asset`]); the error names the file and, where
+/// it has one, the place.
+pub fn read_sculpt(asset: &MeshAsset, path: &std::path::Path) -> Result<Vec<Vec3>, String> {
+    let at = |e: SculptError| format!("{}: {e}", path.display());
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match extension.as_deref() {
+        Some("obj") => {
+            let obj = crate::mesh::obj::read_obj(path).map_err(|e| e.to_string())?;
+            sculpt_from_obj(asset, &obj).map_err(at)
+        }
+        Some("glb" | "gltf") => {
+            let sculpt = crate::mesh::import_gltf(path).map_err(|e| e.to_string())?;
+            sculpt_from_asset(asset, &sculpt).map_err(at)
+        }
+        _ => Err(format!(
+            "{}: a sculpt must be .obj, .glb or .gltf",
+            path.display()
+        )),
+    }
+}
+
 /// The DOF values at which pose `pose` of region `region` is sculpted: the pose's values in its region,
 /// every other region at its defaults.
 pub fn pose_values(project: &Project, region: usize, pose: usize) -> Vec<Vec<f64>> {
@@ -769,6 +794,14 @@ pub fn apply_sculpt(project: &mut Project, asset: &mut MeshAsset, outcome: &Scul
         }
         primitive.targets[target] = delta.clone();
     }
+    record_sculpt(project, mesh, outcome);
+}
+
+/// The project's half of [`apply_sculpt`]: records the shape among the project's sculpted shapes
+/// (`mesh` is the mesh the sculpt was made on; only its rest data is read) and makes the pose drive
+/// it. The editor does only this, and derives its mesh from the project's sculpted shapes, so that
+/// undo restores both.
+pub fn record_sculpt(project: &mut Project, mesh: &crate::mesh::Mesh, outcome: &SculptOutcome) {
     project
         .sculpted
         .set(mesh, &outcome.target_name, outcome.deltas.clone());

@@ -70,6 +70,10 @@ pub struct EditorApp {
     close_confirmed: bool,
     /// `EditorOptions::pose`, applied once nothing is loading.
     pending_pose: Vec<String>,
+    /// The [`Document::asset_revision`] the viewport draws.
+    shown_asset: u64,
+    /// The pose being sculpted in another application, and the file watched for its saves.
+    pub live_link: Option<super::live_link::LiveLink>,
 }
 
 impl EditorApp {
@@ -91,7 +95,7 @@ impl EditorApp {
                 Some(format!("the built-in demo failed to load: {e}")),
             ),
         };
-        let viewport = Viewport::new(render_state, &doc.asset);
+        let viewport = Viewport::new(render_state, doc.asset());
         let mut views = Views::new(viewport);
         views.in_app_files = options.in_app_files;
         let mut app = Self {
@@ -110,6 +114,8 @@ impl EditorApp {
             last_autosave: None,
             autosave_error: None,
             close_confirmed: false,
+            shown_asset: 0,
+            live_link: None,
         };
         app.views.viewport.reset_view();
         if let Some(e) = startup_error {
@@ -226,7 +232,9 @@ impl EditorApp {
     /// Replaces the current project's mesh by a glTF file, keeping the regions.
     pub fn import_mesh(&mut self, ctx: &egui::Context, path: PathBuf) {
         self.jobs.spawn("importing", ctx, move || {
-            let result = crate::mesh::import_mesh_file(&path).map_err(|e| e.to_string());
+            let result = crate::mesh::import_mesh_file(&path)
+                .map(Box::new)
+                .map_err(|e| e.to_string());
             JobDone::Mesh(result, path, FilePurpose::ImportMesh)
         });
     }
@@ -244,12 +252,14 @@ impl EditorApp {
         let is_mesh = crate::mesh::is_mesh_file(&path);
         if is_mesh {
             self.jobs.spawn("importing", ctx, move || {
-                let result = crate::mesh::import_mesh_file(&path).map_err(|e| e.to_string());
+                let result = crate::mesh::import_mesh_file(&path)
+                    .map(Box::new)
+                    .map_err(|e| e.to_string());
                 JobDone::Mesh(result, path, FilePurpose::Open)
             });
         } else {
             self.jobs.spawn("opening", ctx, move || {
-                let result = load_project(&path).map_err(|e| e.to_string());
+                let result = load_project(&path).map(Box::new).map_err(|e| e.to_string());
                 JobDone::Project(result, path)
             });
         }
@@ -274,7 +284,9 @@ impl EditorApp {
     /// Replaces the document (after open, new, recover); closes the dialogs about the old one.
     pub(super) fn set_document(&mut self, doc: Document) {
         self.doc = doc;
-        self.views.viewport.set_asset(&self.doc.asset);
+        self.live_link = None;
+        self.views.viewport.set_asset(self.doc.asset());
+        self.shown_asset = self.doc.asset_revision();
         self.views.viewport.reset_view();
         self.derived.reset();
         self.last_autosave = None;
@@ -382,7 +394,8 @@ impl EditorApp {
                 .clone()
                 .unwrap_or_else(|| PathBuf::from("untitled")),
             project: self.doc.project.clone(),
-            asset: self.doc.asset.clone(),
+            asset: self.doc.asset().clone(),
+            source: None,
         };
         let written = crate::rig::rig_gltf::rig_glb(&loaded, None)
             .map_err(|e| format!("cannot export the rig: {e}"))
@@ -469,15 +482,16 @@ impl EditorApp {
                 JobDone::Project(Ok(loaded), path) => {
                     let path = absolute(&path);
                     self.remember(&path);
-                    self.set_document(Document::from_loaded(loaded, Some(path.clone())));
+                    self.set_document(Document::from_loaded(*loaded, Some(path.clone())));
                     self.offer_recovery(Some(&path));
                 }
                 JobDone::Project(Err(e), _) | JobDone::Mesh(Err(e), _, _) => self.error(e),
                 JobDone::Mesh(Ok(asset), path, FilePurpose::ImportMesh) => {
                     let path = absolute(&path);
-                    self.doc.replace_mesh(asset, path.clone());
-                    self.views.viewport.set_asset(&self.doc.asset);
-                    let problems = crate::rig::validate(&self.doc.project, Some(&self.doc.asset));
+                    self.doc.replace_mesh(*asset, path.clone());
+                    self.views.viewport.set_asset(self.doc.asset());
+                    self.shown_asset = self.doc.asset_revision();
+                    let problems = crate::rig::validate(&self.doc.project, Some(self.doc.asset()));
                     for p in problems {
                         self.error(format!("{}: {p}", path.display()));
                     }
@@ -491,7 +505,7 @@ impl EditorApp {
                         sculpted: Default::default(),
                         regions: Vec::new(),
                     };
-                    self.set_document(Document::unsaved(project, asset, Some(path)));
+                    self.set_document(Document::unsaved(project, *asset, Some(path)));
                     self.note("a new project for this mesh: add a region to start");
                 }
                 JobDone::Rebuilt(revision, result) => {
@@ -612,10 +626,47 @@ impl EditorApp {
         }
     }
 
-    /// Applies the commands queued so far.
+    /// Turns each save of the live-linked file into the pose's corrective (one undoable step each),
+    /// or says why it cannot.
+    fn handle_live_link(&mut self) {
+        let Some(link) = &mut self.live_link else {
+            return;
+        };
+        let (region, pose, file) = (link.region.clone(), link.pose.clone(), link.file.clone());
+        for update in link.poll() {
+            let outcome = match update {
+                super::live_link::LinkUpdate::Sculpt(sculpt) => {
+                    super::sculpt_pose::import_sculpt(&mut self.doc, &region, &pose, &file, &sculpt)
+                }
+                super::live_link::LinkUpdate::Failed(why) => Err(why),
+            };
+            if let Err(why) = &outcome {
+                self.views.error(why.clone());
+            }
+            if let Some(link) = &mut self.live_link {
+                link.last = Some((std::time::SystemTime::now(), outcome));
+            }
+        }
+        self.sync_mesh();
+    }
+
+    /// Applies the commands queued so far, then brings the viewport's mesh up to date.
     fn apply_all(&mut self, ctx: &egui::Context, commands: &mut Commands) {
         for command in commands.take() {
             self.apply(ctx, command);
+        }
+        self.sync_mesh();
+    }
+
+    /// Uploads the document's mesh again when it changed (a sculpt, its undo or redo), keeping the
+    /// camera; shows why sculpted shapes were left out, if they were.
+    fn sync_mesh(&mut self) {
+        if let Some(problem) = self.doc.take_problem() {
+            self.error(problem);
+        }
+        if self.shown_asset != self.doc.asset_revision() {
+            self.shown_asset = self.doc.asset_revision();
+            self.views.viewport.reload_asset(self.doc.asset());
         }
     }
 
@@ -624,6 +675,7 @@ impl EditorApp {
         let ctx = ui.ctx().clone();
         let mut commands = Commands::default();
         self.handle_jobs(&ctx, &mut commands);
+        self.handle_live_link();
         self.apply_pending_pose();
         self.handle_files_dropped(&ctx, &mut commands);
         self.handle_close(&ctx);
@@ -632,6 +684,7 @@ impl EditorApp {
         self.derived.update(&self.doc, &mut self.jobs, &ctx);
         ctx.send_viewport_cmd(egui::ViewportCommand::Title(self.doc.title()));
         let menu = MenuInfo {
+            live_link: self.live_link.is_some(),
             view: self.views.viewport.view,
             in_app_files: self.views.in_app_files,
             config: self.config.as_deref(),
@@ -642,6 +695,11 @@ impl EditorApp {
             gpu_ms: self.views.viewport.gpu_ms,
             busy: self.is_busy(),
         };
+        if let Some(link) = &self.live_link {
+            egui::Panel::top("live link").show(ui, |ui| {
+                super::live_link_bar::live_link_ui(ui, link, &mut commands)
+            });
+        }
         egui::Panel::bottom("status").show(ui, |ui| {
             status_bar_ui(ui, &self.doc, &self.derived, &status)
         });
@@ -680,7 +738,7 @@ impl EditorApp {
         egui::CentralPanel::default().show(ui, |ui| {
             self.views
                 .viewport
-                .ui(ui, &self.doc.asset, &self.derived.pose);
+                .ui(ui, self.doc.asset(), &self.derived.pose);
         });
         if let Some(modal) = &mut self.views.modal
             && modal_ui(&ctx, modal, &self.doc, &mut commands) == super::dialog::Outcome::Close

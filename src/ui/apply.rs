@@ -45,10 +45,20 @@ impl EditorApp {
                     && let Some(pose) = reg.poses.last()
                 {
                     let (region, pose) = (reg.name.clone(), pose.name.clone());
-                    self.sculpt_pose(&region, &pose);
+                    self.sculpt_pose(ctx, &region, &pose);
                 }
             }
-            Command::SculptPose { region, pose } => self.sculpt_pose(&region, &pose),
+            Command::SculptPose { region, pose } => self.sculpt_pose(ctx, &region, &pose),
+            Command::StopLiveLink => {
+                if let Some(link) = self.live_link.take() {
+                    self.note(format!(
+                        "the live link of pose {}/{} is off; {} is no longer watched",
+                        link.region,
+                        link.pose,
+                        link.file.display()
+                    ));
+                }
+            }
             Command::FrameMesh => self.views.viewport.frame_all(),
             Command::ResetView => self.views.viewport.reset_view(),
             Command::ToggleWireframe => flip(&mut self.views.viewport.view.wireframe),
@@ -332,11 +342,29 @@ impl EditorApp {
         self.doc.selected_pose = Some(p);
     }
 
-    /// Writes pose `pose` of region `region` posed as OBJ beside the project and says where (or why not).
-    fn sculpt_pose(&mut self, region: &str, pose: &str) {
-        match super::sculpt_pose::write_sculpt_file(&self.doc, region, pose) {
-            Ok(note) => self.note(note),
-            Err(error) => self.error(error),
+    /// Writes pose `pose` of region `region` posed as OBJ beside the project, says where (or why
+    /// not) and starts the live link on it.
+    fn sculpt_pose(&mut self, ctx: &egui::Context, region: &str, pose: &str) {
+        let (path, note) = match super::sculpt_pose::write_sculpt_file(&self.doc, region, pose) {
+            Ok(written) => written,
+            Err(error) => return self.error(error),
+        };
+        let wake = {
+            let ctx = ctx.clone();
+            move || ctx.request_repaint()
+        };
+        match super::live_link::LiveLink::start(region, pose, &path, self.doc.shared_asset(), wake)
+        {
+            Ok(link) => {
+                self.live_link = Some(link);
+                self.note(format!(
+                    "{note}. Live link on: each save of the file updates the corrective."
+                ));
+            }
+            Err(e) => {
+                self.note(note);
+                self.error(format!("no live link: {e}"));
+            }
         }
     }
 

@@ -122,6 +122,8 @@ pub enum Command {
     AddPoseHere,
     /// Add a pose of the selected region at the current values and write it posed, to sculpt.
     SculptCurrentPose,
+    /// Stop watching the sculpt file of the pose being sculpted.
+    StopLiveLink,
     /// Frame the posed mesh in the viewport.
     FrameMesh,
     /// Put the viewport's camera back.
@@ -198,8 +200,9 @@ pub enum Command {
         /// Pose name.
         pose: String,
     },
-    /// Write the mesh posed at a pose as OBJ beside the project, for a sculpting application
-    /// (`posespace sculpt` brings the sculpt back as the pose's corrective).
+    /// Write the mesh posed at a pose as OBJ beside the project, for a sculpting application, and
+    /// watch it: each save becomes the pose's corrective (the live link; `posespace sculpt` does the
+    /// same once).
     SculptPose {
         /// Region name.
         region: String,
@@ -291,6 +294,7 @@ pub const MENUS: [(&str, &[Command]); 4] = [
             Command::Redo,
             Command::AddPoseHere,
             Command::SculptCurrentPose,
+            Command::StopLiveLink,
         ],
     ),
     (
@@ -338,6 +342,7 @@ impl Command {
             Self::Redo => "Redo",
             Self::AddPoseHere => "Add pose at current values",
             Self::SculptCurrentPose => "Sculpt the current pose…",
+            Self::StopLiveLink => "Stop the live link",
             Self::FrameMesh => "Frame the mesh",
             Self::ResetView => "Reset view",
             Self::ToggleWireframe => "Wireframe",

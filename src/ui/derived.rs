@@ -119,7 +119,7 @@ impl Derived {
     fn rebuild(&mut self, doc: &Document, jobs: &mut Jobs, ctx: &egui::Context) {
         let revision = doc.revision;
         let poses: usize = doc.project.regions.iter().map(|r| r.poses.len()).sum();
-        let shapes: Vec<String> = doc.asset.shapes().into_iter().map(|s| s.name).collect();
+        let shapes: Vec<String> = doc.asset().shapes().into_iter().map(|s| s.name).collect();
         if poses <= INLINE_REBUILD_POSES {
             let result = PoseDriver::with_shapes(&doc.project, shapes);
             self.install(doc, revision, result);
@@ -165,13 +165,13 @@ impl Derived {
         let started = Instant::now();
         match &mut self.driver {
             Some(driver) if driver.evaluator().regions.len() == doc.project.regions.len() => {
-                let (pose, evaluations) = driver.pose(&doc.project, &doc.asset, &doc.values);
+                let (pose, evaluations) = driver.pose(&doc.project, doc.asset(), &doc.values);
                 self.pose = pose;
                 self.evaluations = evaluations;
             }
             _ => {
-                self.pose = ScenePose::rest(&doc.asset);
-                self.pose.locals = crate::rig::pose_locals(&doc.asset, &doc.project, &doc.values);
+                self.pose = ScenePose::rest(doc.asset());
+                self.pose.locals = crate::rig::pose_locals(doc.asset(), &doc.project, &doc.values);
                 self.evaluations = vec![None; doc.project.regions.len()];
             }
         }

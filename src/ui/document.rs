@@ -1,25 +1,51 @@
 //! The document being edited: the project, its mesh, where it lives, its undo history, the selection
 //! and the DOF values; whether it is saved is a comparison of two numbers, never of serialised text.
+//!
+//! The mesh the editor shows is derived: the mesh as its file has it, with the project's sculpted
+//! shapes merged in ([`crate::rig::SculptedShapes::merge_into`], as loading the project does). Undo
+//! restores the project and the source mesh together, so undoing a sculpt or a mesh import gives back
+//! the mesh that went with it.
 
 use super::history::History;
 use crate::mesh::MeshAsset;
+use crate::rig::sidecar::SculptedShapes;
 use crate::rig::{LoadedProject, Project, linked_dofs};
 use std::path::PathBuf;
+use std::sync::Arc;
+
+/// What one undo step restores: the project and the mesh it was edited against.
+#[derive(Clone, Debug)]
+pub struct Snapshot {
+    /// The project.
+    pub project: Project,
+    /// The mesh as its file has it, without the project's sculpted shapes.
+    pub source: Arc<MeshAsset>,
+    /// The mesh file (absolute); `None` for the built-in demo's embedded mesh.
+    pub mesh_file: Option<PathBuf>,
+}
 
 /// A project open in the editor, with everything the user changes about it.
 #[derive(Clone, Debug)]
 pub struct Document {
     /// The project being edited.
     pub project: Project,
-    /// Its mesh (kept when the project is edited; replaced by an import).
-    pub asset: MeshAsset,
+    /// The mesh as shown: `source` with the project's sculpted shapes merged in.
+    asset: Arc<MeshAsset>,
+    /// The mesh as its file has it.
+    source: Arc<MeshAsset>,
+    /// The sculpted shapes merged into `asset` (to tell when it must be derived again).
+    merged: SculptedShapes,
+    /// Bumped whenever `asset` is derived again (a sculpt, its undo, a mesh import).
+    asset_revision: u64,
+    /// Why the sculpted shapes were left out of `asset`, until the app shows it.
+    problem: Option<String>,
     /// Where the project is saved; `None` until the first "Save As" (the built-in demo, an imported
     /// mesh).
     pub path: Option<PathBuf>,
     /// The mesh file (absolute); `None` for the built-in demo's embedded mesh.
     pub mesh_file: Option<PathBuf>,
     /// Undo and redo.
-    pub history: History,
+    pub history: History<Snapshot>,
     /// The current DOF values, per region.
     pub values: Vec<Vec<f64>>,
     /// The selected region (an index kept in range by every edit).
@@ -43,17 +69,29 @@ impl Document {
         let mesh_file = path
             .as_ref()
             .map(|p| absolute(&crate::rig::file::mesh_path(p, &loaded.project)));
-        let mut doc = Self::unsaved(loaded.project, loaded.asset, mesh_file);
+        let asset = Arc::new(loaded.asset);
+        let source = loaded.source.map_or_else(|| asset.clone(), Arc::new);
+        let merged = loaded.project.sculpted.clone();
+        let mut doc = Self::unsaved(loaded.project, MeshAsset::default(), mesh_file);
+        doc.asset = asset;
+        doc.source = source;
+        doc.merged = merged;
         doc.path = path;
         doc
     }
 
-    /// A new, unsaved document for a mesh read from `mesh_file`.
+    /// A new, unsaved document for a mesh read from `mesh_file` (a project whose sculpted shapes are
+    /// merged into the mesh here).
     pub fn unsaved(project: Project, asset: MeshAsset, mesh_file: Option<PathBuf>) -> Self {
         let values = project.regions.iter().map(|r| r.default_values()).collect();
-        Self {
+        let source = Arc::new(asset);
+        let mut doc = Self {
             project,
-            asset,
+            asset: source.clone(),
+            source,
+            merged: SculptedShapes::default(),
+            asset_revision: 0,
+            problem: None,
             path: None,
             mesh_file,
             history: History::default(),
@@ -64,7 +102,90 @@ impl Document {
             content: 0,
             saved_content: 0,
             next_content: 1,
+        };
+        doc.derive_asset_or_report();
+        doc
+    }
+
+    /// The mesh as shown and used everywhere: the source mesh with the sculpted shapes.
+    pub fn asset(&self) -> &MeshAsset {
+        &self.asset
+    }
+
+    /// The mesh as its file has it, without the project's sculpted shapes.
+    pub fn source_asset(&self) -> &MeshAsset {
+        &self.source
+    }
+
+    /// [`Document::asset`], shared (for a thread that reads files against it).
+    pub fn shared_asset(&self) -> Arc<MeshAsset> {
+        self.asset.clone()
+    }
+
+    /// [`Document::source_asset`], shared (to read it while the document is edited).
+    pub fn shared_source(&self) -> Arc<MeshAsset> {
+        self.source.clone()
+    }
+
+    /// Bumped whenever [`Document::asset`] changes (so the viewport knows to upload it again).
+    pub fn asset_revision(&self) -> u64 {
+        self.asset_revision
+    }
+
+    /// Derives `asset` again when the project's sculpted shapes are not the ones merged into it. The
+    /// error says why they do not fit the mesh (then the mesh is shown without them).
+    fn derive_asset(&mut self) -> Result<(), String> {
+        if self.project.sculpted.meshes == self.merged.meshes {
+            return Ok(());
         }
+        self.merged = self.project.sculpted.clone();
+        self.asset_revision += 1;
+        if self.merged.is_empty() {
+            self.asset = self.source.clone();
+            return Ok(());
+        }
+        let mut asset = (*self.source).clone();
+        let merged = self.merged.merge_into(&mut asset);
+        self.asset = match merged {
+            Ok(()) => Arc::new(asset),
+            Err(_) => self.source.clone(),
+        };
+        merged
+    }
+
+    /// [`Document::derive_asset`], keeping its error for [`Document::take_problem`].
+    fn derive_asset_or_report(&mut self) {
+        if let Err(e) = self.derive_asset() {
+            self.problem = Some(format!(
+                "the project's sculpted shapes do not fit this mesh and are left out: {e}"
+            ));
+        }
+    }
+
+    /// A problem found while deriving the mesh (sculpted shapes that do not fit it), for the app to
+    /// show once.
+    pub fn take_problem(&mut self) -> Option<String> {
+        self.problem.take()
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            project: self.project.clone(),
+            source: self.source.clone(),
+            mesh_file: self.mesh_file.clone(),
+        }
+    }
+
+    fn restore(&mut self, snapshot: Snapshot) {
+        if !Arc::ptr_eq(&snapshot.source, &self.source) {
+            self.source = snapshot.source;
+            // The same sculpted shapes over another mesh: derive again.
+            self.merged = SculptedShapes::default();
+            self.asset = self.source.clone();
+            self.asset_revision += 1;
+        }
+        self.mesh_file = snapshot.mesh_file;
+        self.project = snapshot.project;
     }
 
     /// Whether the project differs from the file on disk (for a project never saved: whether it was
@@ -108,9 +229,9 @@ impl Document {
     /// Applies an edit to the project, recorded for undo under `label`; returns whether it changed
     /// anything.
     pub fn edit(&mut self, label: &str, change: impl FnOnce(&mut Project)) -> bool {
-        let before = self.project.clone();
+        let before = self.snapshot();
         change(&mut self.project);
-        if self.project == before {
+        if self.project == before.project {
             return false;
         }
         self.history.record(label, before, self.content);
@@ -121,8 +242,11 @@ impl Document {
 
     /// Replaces the mesh, recorded for undo (the project's mesh path changes with it).
     pub fn replace_mesh(&mut self, asset: MeshAsset, path: PathBuf) {
-        let before = self.project.clone();
-        self.asset = asset;
+        let before = self.snapshot();
+        self.source = Arc::new(asset);
+        self.merged = SculptedShapes::default();
+        self.asset = self.source.clone();
+        self.asset_revision += 1;
         self.project.mesh = path.to_string_lossy().into_owned();
         self.mesh_file = Some(path);
         self.history.record("import mesh", before, self.content);
@@ -132,9 +256,9 @@ impl Document {
 
     /// Undoes the last edit; returns whether there was one.
     pub fn undo(&mut self) -> bool {
-        match self.history.undo(&self.project, self.content) {
-            Some((project, content)) => {
-                self.project = project;
+        match self.history.undo(&self.snapshot(), self.content) {
+            Some((snapshot, content)) => {
+                self.restore(snapshot);
                 self.content = content;
                 self.after_change();
                 true
@@ -145,9 +269,9 @@ impl Document {
 
     /// Redoes the last undone edit; returns whether there was one.
     pub fn redo(&mut self) -> bool {
-        match self.history.redo(&self.project, self.content) {
-            Some((project, content)) => {
-                self.project = project;
+        match self.history.redo(&self.snapshot(), self.content) {
+            Some((snapshot, content)) => {
+                self.restore(snapshot);
                 self.content = content;
                 self.after_change();
                 true
@@ -158,6 +282,7 @@ impl Document {
 
     fn after_change(&mut self) {
         self.revision += 1;
+        self.derive_asset_or_report();
         self.sync_values();
         self.region = self
             .region
@@ -287,8 +412,25 @@ pub fn relative_path(base: &std::path::Path, target: &std::path::Path) -> String
 #[cfg(test)]
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
-    use super::relative_path;
+    use super::{Document, relative_path};
     use std::path::Path;
+
+    #[test]
+    fn undoing_a_mesh_import_gives_back_the_mesh_and_its_file() {
+        let demo = crate::demo::demo_project().unwrap();
+        let vertices = demo.asset.vertex_count();
+        let mut doc = Document::from_loaded(demo, None);
+        let revision = doc.asset_revision();
+        doc.replace_mesh(crate::mesh::MeshAsset::default(), "/m/other.glb".into());
+        assert_eq!(doc.asset().vertex_count(), 0);
+        assert!(doc.asset_revision() > revision, "the viewport is told");
+        assert!(doc.undo());
+        assert_eq!(doc.asset().vertex_count(), vertices);
+        assert_eq!(doc.mesh_file, None);
+        assert!(doc.redo());
+        assert_eq!(doc.asset().vertex_count(), 0);
+        assert_eq!(doc.mesh_file.as_deref(), Some(Path::new("/m/other.glb")));
+    }
 
     #[test]
     fn mesh_paths_are_relative_to_the_project_folder() {

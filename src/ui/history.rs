@@ -1,26 +1,33 @@
-//! Undo and redo of every edit to the project, as whole-project snapshots (projects are small; a
-//! snapshot can never get out of step with the edit it undoes).
-
-use crate::rig::Project;
+//! Undo and redo of every edit to the document, as whole snapshots (projects are small and meshes are
+//! shared, so a snapshot is cheap, and it can never get out of step with the edit it undoes).
 
 /// Most undo steps kept.
 const LIMIT: usize = 200;
 
-/// One step: its label, the project on the other side of it and that project's content id (which
-/// tells the document whether it is back at its saved state).
-type Step = (String, Project, u64);
+/// One step: its label, the state on the other side of it and that state's content id (which tells
+/// the document whether it is back at its saved state).
+type Step<S> = (String, S, u64);
 
-/// The undo and redo stacks, each entry the project before (or after) one edit, with a label.
-#[derive(Clone, Debug, Default)]
-pub struct History {
-    undo: Vec<Step>,
-    redo: Vec<Step>,
+/// The undo and redo stacks, each entry the state `S` before (or after) one edit, with a label.
+#[derive(Clone, Debug)]
+pub struct History<S> {
+    undo: Vec<Step<S>>,
+    redo: Vec<Step<S>>,
 }
 
-impl History {
-    /// Records `before` (content id `content`), the project as it was before an edit described by
+impl<S> Default for History<S> {
+    fn default() -> Self {
+        Self {
+            undo: Vec::new(),
+            redo: Vec::new(),
+        }
+    }
+}
+
+impl<S: Clone> History<S> {
+    /// Records `before` (content id `content`), the state as it was before an edit described by
     /// `label`.
-    pub fn record(&mut self, label: impl Into<String>, before: Project, content: u64) {
+    pub fn record(&mut self, label: impl Into<String>, before: S, content: u64) {
         self.undo.push((label.into(), before, content));
         if self.undo.len() > LIMIT {
             self.undo.remove(0);
@@ -28,16 +35,16 @@ impl History {
         self.redo.clear();
     }
 
-    /// Undoes the last edit: returns the project to restore and its content id, given the current
+    /// Undoes the last edit: returns the state to restore and its content id, given the current
     /// ones.
-    pub fn undo(&mut self, current: &Project, content: u64) -> Option<(Project, u64)> {
+    pub fn undo(&mut self, current: &S, content: u64) -> Option<(S, u64)> {
         let (label, before, id) = self.undo.pop()?;
         self.redo.push((label, current.clone(), content));
         Some((before, id))
     }
 
     /// Redoes the last undone edit.
-    pub fn redo(&mut self, current: &Project, content: u64) -> Option<(Project, u64)> {
+    pub fn redo(&mut self, current: &S, content: u64) -> Option<(S, u64)> {
         let (label, after, id) = self.redo.pop()?;
         self.undo.push((label, current.clone(), content));
         Some((after, id))
@@ -58,6 +65,7 @@ impl History {
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
+    use crate::rig::Project;
 
     #[test]
     fn undo_then_redo_walks_back_and_forth() {
@@ -76,7 +84,7 @@ mod tests {
             sculpted: Default::default(),
             regions: Vec::new(),
         };
-        let mut h = History::default();
+        let mut h = History::<Project>::default();
         h.record("to b", a.clone(), 0);
         h.record("to c", b.clone(), 1);
         assert_eq!(h.undo_label(), Some("to c"));

@@ -29,9 +29,9 @@ const UNAVAILABLE_WITHIN: Duration = Duration::from_millis(150);
 /// A finished background task.
 pub enum JobDone {
     /// A project and its mesh were read.
-    Project(Result<LoadedProject, String>, PathBuf),
+    Project(Result<Box<LoadedProject>, String>, PathBuf),
     /// A mesh was imported (for a new project, or to replace the current mesh).
-    Mesh(Result<MeshAsset, String>, PathBuf, FilePurpose),
+    Mesh(Result<Box<MeshAsset>, String>, PathBuf, FilePurpose),
     /// The pose spaces were rebuilt for document revision `revision`.
     Rebuilt(u64, Result<PoseDriver, RegionError>),
     /// A native file dialog closed.

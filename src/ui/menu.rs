@@ -9,6 +9,8 @@ use std::path::Path;
 
 /// What the menus show besides the document.
 pub struct MenuInfo<'a> {
+    /// Whether a live link is on (Edit ▸ Stop the live link).
+    pub live_link: bool,
     /// The viewport's switches (ticked in the View menu).
     pub view: ViewOptions,
     /// Whether the editor's own file browser is in use.
@@ -70,6 +72,7 @@ fn command_button(
         Command::Undo => doc.history.undo_label().is_some(),
         Command::Redo => doc.history.redo_label().is_some(),
         Command::ExportRegion | Command::AddPoseHere => !doc.project.regions.is_empty(),
+        Command::StopLiveLink => info.live_link,
         _ => true,
     };
     let ticked = match command {

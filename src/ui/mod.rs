@@ -17,6 +17,8 @@ mod document;
 mod file_browser;
 mod history;
 mod jobs;
+pub mod live_link;
+mod live_link_bar;
 mod menu;
 mod messages;
 mod modals;

@@ -321,7 +321,7 @@ fn pick_shape_ui(
     filter: &mut String,
     commands: &mut Commands,
 ) -> Outcome {
-    let shapes: Vec<String> = doc.asset.shapes().into_iter().map(|s| s.name).collect();
+    let shapes: Vec<String> = doc.asset().shapes().into_iter().map(|s| s.name).collect();
     let current = doc
         .pose_index(region, pose)
         .and_then(|(r, p)| doc.project.regions.get(r)?.poses.get(p))
@@ -514,7 +514,7 @@ fn new_region_ui(
     form: &mut DofForm,
     commands: &mut Commands,
 ) -> Outcome {
-    let joints = joint_choices(&doc.asset);
+    let joints = joint_choices(doc.asset());
     let (choice, escape) = dialog(ctx, "new region", |ui| {
         ui.heading("New region");
         ui.horizontal(|ui| {
@@ -570,7 +570,7 @@ fn add_dof_ui(
     form: &mut DofForm,
     commands: &mut Commands,
 ) -> Outcome {
-    let joints = joint_choices(&doc.asset);
+    let joints = joint_choices(doc.asset());
     let (choice, escape) = dialog(ctx, "add dof", |ui| {
         ui.heading(format!("Add a DOF to {region}"));
         dof_form_ui(ui, form, &joints);
@@ -635,13 +635,13 @@ fn mirror_ui(
                 region,
                 name.trim(),
                 &patterns,
-                Some(&doc.asset),
+                Some(doc.asset()),
             )
             .map_err(|e| e.to_string())
         });
         match result {
             Ok(mirrored) => {
-                let shapes = doc.asset.shapes();
+                let shapes = doc.asset().shapes();
                 let missing: Vec<String> = mirrored
                     .poses
                     .iter()

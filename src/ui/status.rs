@@ -31,8 +31,8 @@ pub fn status_bar_ui(ui: &mut egui::Ui, doc: &Document, derived: &Derived, info:
         ui.separator();
         ui.label(format!(
             "{} vertices, {} shapes",
-            doc.asset.vertex_count(),
-            doc.asset.shapes().len()
+            doc.asset().vertex_count(),
+            doc.asset().shapes().len()
         ));
         if info.busy {
             ui.separator();

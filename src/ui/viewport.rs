@@ -86,9 +86,15 @@ impl Viewport {
 
     /// Switches to another mesh (a new project or an import): a new renderer, the view framed on it.
     pub fn set_asset(&mut self, asset: &MeshAsset) {
-        self.drawn = None;
         self.framed = deform(asset, &ScenePose::rest(asset)).bounds();
         self.frame_all();
+        self.reload_asset(asset);
+    }
+
+    /// Draws a changed version of the same mesh (a sculpted shape added, replaced or undone): a new
+    /// renderer, the camera where it was.
+    pub fn reload_asset(&mut self, asset: &MeshAsset) {
+        self.drawn = None;
         if let Some(gpu) = self.gpu.take()
             && let Some((id, _)) = gpu.texture
         {

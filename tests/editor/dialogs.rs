@@ -244,7 +244,7 @@ fn clicking_outside_the_new_region_form_keeps_what_was_typed_and_escape_cancels(
     harness.run_steps(3);
     harness.get_by_label("New region");
     // A joint list inside the dialog: each node once, `_end` bones and mesh nodes last.
-    let joints = posespace::ui::joint_choices(&harness.state().doc.asset);
+    let joints = posespace::ui::joint_choices(harness.state().doc.asset());
     let mut unique = joints.clone();
     unique.sort();
     unique.dedup();

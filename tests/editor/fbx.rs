@@ -116,7 +116,7 @@ fn an_fbx_project_shows_its_blend_shapes_in_the_shape_picker() {
         harness
             .state()
             .doc
-            .asset
+            .asset()
             .meshes
             .iter()
             .filter(|m| m.primitives.iter().any(|p| !p.indices.is_empty()))
@@ -135,7 +135,13 @@ fn an_fbx_file_opens_as_a_project_without_regions() {
     let app = harness.state();
     assert!(errors(app).is_empty(), "{:?}", errors(app));
     assert!(app.doc.project.regions.is_empty());
-    let shapes: Vec<String> = app.doc.asset.shapes().into_iter().map(|s| s.name).collect();
+    let shapes: Vec<String> = app
+        .doc
+        .asset()
+        .shapes()
+        .into_iter()
+        .map(|s| s.name)
+        .collect();
     assert_eq!(
         shapes.len(),
         2,

@@ -10,6 +10,7 @@ mod fbx;
 mod files;
 mod imports;
 mod labels;
+mod live_link;
 mod pose_space;
 mod recovery;
 mod sculpt;

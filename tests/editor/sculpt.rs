@@ -9,7 +9,7 @@ use posespace::ui::sculpt_pose::sculpt_file;
 use posespace::ui::{EditorApp, EditorOptions};
 
 /// The demo saved in a fresh folder (`arm.json` beside `demo_arm.glb`), open in the editor.
-fn demo_on_disk() -> (
+pub fn demo_on_disk() -> (
     tempfile::TempDir,
     std::path::PathBuf,
     Harness<'static, EditorApp>,
@@ -56,16 +56,24 @@ fn sculpt_the_current_pose_adds_it_and_writes_the_posed_obj_beside_the_project()
     let data = posespace::mesh::obj::read_obj(&obj).unwrap();
     assert_eq!(data.positions.len(), 3410);
     // The posed mesh: the arm moved from rest, in the mesh's own order.
-    let rest = &state.doc.asset.meshes[0].primitives[0].positions;
+    let rest = &state.doc.asset().meshes[0].primitives[0].positions;
     assert!(
         data.positions
             .iter()
             .zip(rest)
             .any(|(a, b)| a.distance(*b) > 0.05)
     );
-    // The editor says where it went.
+    // The editor says where it went, and watches it (the live link).
     let shown = obj.display().to_string();
-    harness.get_by_label_contains(&shown);
+    assert!(
+        state.views.messages.iter().any(|m| m.text.contains(&shown)),
+        "{:?}",
+        state.views.messages
+    );
+    assert_eq!(
+        state.live_link.as_ref().map(|l| l.file.clone()),
+        Some(obj.clone())
+    );
 }
 
 #[test]
