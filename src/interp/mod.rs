@@ -13,6 +13,7 @@ mod coverage;
 mod delaunay;
 mod error;
 mod exact;
+mod fill;
 mod grid;
 mod locate;
 mod nearest;
@@ -30,6 +31,9 @@ pub use coverage::{
     Coverage, Suggestion, WorstPoint, coverage, suggest_next_pose, wilson_interval,
 };
 pub use error::{BuildError, QueryError};
+pub use fill::{
+    FillSuggestion, SCULPT_NEXT_POINTS, SCULPT_NEXT_SEED, sculpt_next, suggest_fill_pose,
+};
 pub use locate::Locator;
 pub use options::{BuildOptions, Extrapolation};
 pub use pose_space::{

@@ -253,6 +253,25 @@ impl MeshAsset {
             .sum()
     }
 
+    /// How large shape `name` is: the root mean square of its position deltas over every vertex of
+    /// its mesh (mesh units); `None` for a shape the asset does not have.
+    pub fn shape_size(&self, name: &str) -> Option<f64> {
+        let shape = self.find_shape(name)?;
+        let mesh = self.meshes.get(shape.mesh)?;
+        let (mut sum, mut count) = (0.0f64, 0usize);
+        for primitive in &mesh.primitives {
+            count += primitive.positions.len();
+            if let Some(target) = primitive.targets.get(shape.target) {
+                sum += target
+                    .position_deltas
+                    .iter()
+                    .map(|d| f64::from(d.length_squared()))
+                    .sum::<f64>();
+            }
+        }
+        Some((sum / count.max(1) as f64).sqrt())
+    }
+
     /// The shape called `name` (as [`MeshAsset::shapes`] names it).
     pub fn find_shape(&self, name: &str) -> Option<ShapeInfo> {
         self.shapes().into_iter().find(|shape| shape.name == name)

@@ -711,9 +711,17 @@ impl EditorApp {
                     regions_ui(ui, &self.doc, &self.derived, &mut commands)
                 });
             });
+        let region_poses = self
+            .doc
+            .project
+            .regions
+            .get(self.doc.region)
+            .map_or(&[][..], |r| &r.poses[..]);
         self.derived.request_coverage(
             self.doc.region,
             super::coverage_panel::measure,
+            self.doc.asset(),
+            region_poses,
             &mut self.jobs,
             &ctx,
         );

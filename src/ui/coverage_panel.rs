@@ -26,11 +26,13 @@ fn values_text(names: &[String], values: &[f64]) -> String {
         .join(", ")
 }
 
-/// Measures a region's coverage (run on a thread).
-pub fn measure(space: &crate::interp::PoseSpace) -> CoverageReport {
+/// Measures a region's coverage (run on a thread); `sizes` says how large each sample's corrective
+/// is (see [`crate::interp::sculpt_next`]).
+pub fn measure(space: &crate::interp::PoseSpace, sizes: &[f64]) -> CoverageReport {
     let steps = vec![STEP; space.dim()];
     CoverageReport {
         coverage: crate::interp::coverage(space, SAMPLES, 1),
+        sculpt_next: crate::interp::sculpt_next(space, &steps, sizes),
         suggestion: crate::interp::suggest_next_pose(space, &steps),
         slivers: crate::interp::slivers(space, SLIVER_QUALITY),
     }
@@ -75,29 +77,41 @@ pub fn coverage_ui(ui: &mut egui::Ui, doc: &Document, derived: &Derived, command
             }
         }
     });
+    let add_button =
+        |ui: &mut egui::Ui, commands: &mut Commands, label: &str, values: &[f64], stem: &str| {
+            if ui
+                .button(label)
+                .on_hover_text("A new pose here; then Sculpt… it and save the sculpt")
+                .clicked()
+            {
+                commands.push(Command::AddPose {
+                    region: r,
+                    stem: stem.into(),
+                    values: values.to_vec(),
+                });
+            }
+        };
+    if let Some(s) = &report.sculpt_next {
+        ui.horizontal_wrapped(|ui| {
+            ui.label(format!("Sculpt next: {}", values_text(&names, &s.pose)))
+                .on_hover_text(words::SCULPT_NEXT);
+            add_button(ui, commands, "Add this pose", &s.pose, "suggested");
+        });
+    }
     match &report.suggestion {
         Some(s) => {
             ui.horizontal_wrapped(|ui| {
                 ui.label(format!(
-                    "Sculpt next: {} (adds {:.1} % coverage)",
+                    "Widest hull: {} (adds {:.1} % coverage)",
                     values_text(&names, &s.pose),
                     100.0 * s.added_coverage
-                ));
-                if ui
-                    .button("Add this pose")
-                    .on_hover_text("A new pose here; then sculpt and assign its shape")
-                    .clicked()
-                {
-                    commands.push(Command::AddPose {
-                        region: r,
-                        stem: "suggested".into(),
-                        values: s.pose.clone(),
-                    });
-                }
+                ))
+                .on_hover_text(words::WIDEST_HULL);
+                add_button(ui, commands, "Add this corner", &s.pose, "corner");
             });
         }
         None => {
-            ui.label("The whole DOF box is inside the hull: nothing to suggest.");
+            ui.label("The whole DOF box is inside the hull: nothing to widen.");
         }
     }
     if !report.slivers.is_empty() {

@@ -183,7 +183,9 @@ impl Derived {
     pub fn request_coverage(
         &mut self,
         region: usize,
-        measure: fn(&crate::interp::PoseSpace) -> CoverageReport,
+        measure: fn(&crate::interp::PoseSpace, &[f64]) -> CoverageReport,
+        asset: &crate::mesh::MeshAsset,
+        region_poses: &[crate::rig::Pose],
         jobs: &mut Jobs,
         ctx: &egui::Context,
     ) {
@@ -191,12 +193,25 @@ impl Derived {
         if self.coverage_report(region).is_some() || self.coverage_requested == Some(key) {
             return;
         }
-        let Some(space) = self.space(region).map(|r| r.space.clone()) else {
+        let Some(region_space) = self.space(region) else {
             return;
         };
+        let space = region_space.space.clone();
+        // How large each sample's corrective is: "Sculpt next" weighs the box by it.
+        let sizes: Vec<f64> = region_space
+            .sample_pose
+            .iter()
+            .map(|&p| {
+                region_poses
+                    .get(p)
+                    .and_then(|pose| pose.shape.as_deref())
+                    .and_then(|shape| asset.shape_size(shape))
+                    .unwrap_or(0.0)
+            })
+            .collect();
         self.coverage_requested = Some(key);
         jobs.spawn("coverage", ctx, move || {
-            JobDone::Coverage(key.0, key.1, Box::new(measure(&space)))
+            JobDone::Coverage(key.0, key.1, Box::new(measure(&space, &sizes)))
         });
     }
 }

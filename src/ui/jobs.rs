@@ -45,7 +45,9 @@ pub enum JobDone {
 pub struct CoverageReport {
     /// The Monte Carlo coverage and the worst-covered point.
     pub coverage: crate::interp::Coverage,
-    /// The pose to sculpt next.
+    /// The pose to sculpt next, for the lowest error ([`crate::interp::sculpt_next`]).
+    pub sculpt_next: Option<crate::interp::FillSuggestion>,
+    /// The pose that widens the hull most ([`crate::interp::suggest_next_pose`]).
     pub suggestion: Option<crate::interp::Suggestion>,
     /// Poorly shaped simplices, worst first.
     pub slivers: Vec<crate::interp::Sliver>,

@@ -252,23 +252,42 @@ fn coverage_fraction(harness: &mut Harness<'static, EditorApp>) -> f64 {
 }
 
 #[test]
-fn taking_the_suggested_pose_raises_the_coverage() {
+fn the_widest_hull_corner_raises_the_coverage_and_sculpt_next_adds_its_pose() {
     let mut harness = editor();
     settle(&mut harness);
     let before = coverage_fraction(&mut harness);
     assert!(before > 0.0 && before < 1.0, "demo coverage {before}");
+    harness.get_by_label_contains("Widest hull:");
+    harness.get_by_label("Add this corner").scroll_to_me();
+    // Scrolling is animated: let it come to rest before clicking where the button is.
+    harness.run_steps(20);
+    harness.get_by_label("Add this corner").click();
+    settle(&mut harness);
+    let poses = &harness.state().doc.project.regions[0].poses;
+    assert_eq!(poses.last().map(|p| p.name.as_str()), Some("corner"));
+    let corner = poses.last().unwrap().values.clone();
+    // The sliders went to the new pose, and it is a sample now: its weight is 1.
+    assert_eq!(harness.state().doc.values[0], corner);
+    assert!((weight_of_pose(harness.state(), "corner") - 1.0).abs() < 1e-12);
+    let after = coverage_fraction(&mut harness);
+    assert!(after > before + 0.01, "coverage {before} -> {after}");
+
+    // Sculpt next: the pose the panel names is the one added.
+    let next = harness
+        .state()
+        .coverage_report()
+        .and_then(|r| r.sculpt_next.clone())
+        .expect("a Sculpt next suggestion");
     harness.get_by_label_contains("Sculpt next:");
     harness.get_by_label("Add this pose").scroll_to_me();
-    // Scrolling is animated: let it come to rest before clicking where the button is.
     harness.run_steps(20);
     harness.get_by_label("Add this pose").click();
     settle(&mut harness);
     let poses = &harness.state().doc.project.regions[0].poses;
     assert_eq!(poses.last().map(|p| p.name.as_str()), Some("suggested"));
-    let suggested = poses.last().unwrap().values.clone();
-    // The sliders went to the new pose, and it is a sample now: its weight is 1.
-    assert_eq!(harness.state().doc.values[0], suggested);
-    assert!((weight_of_pose(harness.state(), "suggested") - 1.0).abs() < 1e-12);
-    let after = coverage_fraction(&mut harness);
-    assert!(after > before + 0.01, "coverage {before} -> {after}");
+    assert_eq!(poses.last().unwrap().values, next.pose);
+    assert!(
+        next.rms_distance_after < next.rms_distance_before,
+        "{next:?}"
+    );
 }

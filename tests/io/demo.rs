@@ -499,7 +499,7 @@ fn the_demo_error_table_ranks_simplicial_against_lbs_and_rbf() {
 #[test]
 #[allow(clippy::print_stderr)]
 fn the_error_table_of_sculpting_suggested_against_random_poses() {
-    use posespace::interp::suggest_next_pose;
+    use posespace::interp::sculpt_next;
     use posespace::mesh::{MeshAsset, deform};
     use posespace::rig::sculpt::{SculptOptions, apply_sculpt, invert_sculpt};
     use posespace::rig::{PoseDriver, Project, RegionSpace};
@@ -589,6 +589,14 @@ fn the_error_table_of_sculpting_suggested_against_random_poses() {
         }
         (project, asset)
     };
+    // The size of pose `p`'s corrective, as the coverage panel measures it.
+    let shape_size = |project: &Project, asset: &MeshAsset, p: usize| -> f64 {
+        project.regions[0].poses[p]
+            .shape
+            .as_deref()
+            .and_then(|shape| asset.shape_size(shape))
+            .unwrap_or(0.0)
+    };
     let (mut suggested, mut suggested_asset) = initial();
     let (mut random, mut random_asset) = initial();
     let mut rows = vec![(
@@ -601,7 +609,13 @@ fn the_error_table_of_sculpting_suggested_against_random_poses() {
         let space = RegionSpace::build(&suggested.regions[0], &[])
             .unwrap()
             .space;
-        let Some(next) = suggest_next_pose(&space, &[5.0, 5.0, 5.0]) else {
+        let region_space = RegionSpace::build(&suggested.regions[0], &[]).unwrap();
+        let sizes: Vec<f64> = region_space
+            .sample_pose
+            .iter()
+            .map(|&p| shape_size(&suggested, &suggested_asset, p))
+            .collect();
+        let Some(next) = sculpt_next(&space, &[5.0, 5.0, 5.0], &sizes) else {
             break;
         };
         let shown = |v: &[f64]| {
@@ -674,18 +688,8 @@ fn the_error_table_of_sculpting_suggested_against_random_poses() {
         1000.0 * s,
         1000.0 * r
     );
-    // Measured, and not what the issue hoped: on this demo the suggested poses are the DOF box's
-    // corners (coverage), whose correctives are the largest (up to 0.4 m in rest space with the elbow
-    // at 145°) and blend into the interior poses that the 200 test poses mostly are; random poses,
-    // mostly inside, lower the RMS. The README reports the table. What must hold either way: both loops
-    // stay exact at their samples (checked above), and the suggestions end with the box covered.
-    let space = RegionSpace::build(&suggested.regions[0], &[])
-        .unwrap()
-        .space;
     assert!(
-        suggest_next_pose(&space, &[5.0, 5.0, 5.0]).is_none(),
-        "the suggestions stop only when the box is covered"
+        s <= r,
+        "the suggested poses do at least as well as random ones on average: {s} vs {r}"
     );
-    let random_space = RegionSpace::build(&random.regions[0], &[]).unwrap().space;
-    assert!(suggest_next_pose(&random_space, &[5.0, 5.0, 5.0]).is_some());
 }

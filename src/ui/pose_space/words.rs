@@ -27,3 +27,14 @@ breaks it up, or move one of its poses."
 pub const HULL: &str = "Inside the hull of the poses (the smallest convex shape around them) a \
 pose is interpolated from the simplex it falls in; outside it is extrapolated, by the region's \
 extrapolation mode, from the nearest simplex.";
+
+/// What "Sculpt next" in the coverage panel suggests, and why.
+pub const SCULPT_NEXT: &str = "The pose whose sculpt most lowers the interpolation error to expect: \
+it most reduces the squared distance, averaged over the DOF box, from a pose to its nearest sculpted \
+pose, weighted by how large the correctives are there. Between sculpted poses the weights are linear, \
+so the error grows with that distance.";
+
+/// What "Widest hull" in the coverage panel suggests, and why.
+pub const WIDEST_HULL: &str = "The corner of the DOF box that adds the most volume to the hull of the \
+sculpted poses: the fewest poses outside the hull. Corners carry the largest correctives, which then \
+blend into the poses inside; prefer Sculpt next for the lowest error.";
