@@ -194,11 +194,15 @@ impl Document {
         self.content != self.saved_content
     }
 
-    /// The project with its mesh path made relative to where it will be saved (`/` separators).
+    /// The project as it will be saved at `path`: its mesh path relative to it (`/` separators) and
+    /// its sculpted shapes in the sidecar beside it, as [`crate::rig::save_project`] names it.
     pub fn project_for(&self, path: &std::path::Path) -> Project {
         let mut project = self.project.clone();
         if let Some(mesh) = &self.mesh_file {
             project.mesh = relative_path(path.parent().unwrap_or(std::path::Path::new(".")), mesh);
+        }
+        if !project.sculpted.is_empty() {
+            project.sculpted.file = Some(crate::rig::sidecar::sidecar_name(path));
         }
         project
     }

@@ -163,6 +163,17 @@ fn a_save_of_the_sculpt_file_becomes_the_corrective_as_one_undoable_step() {
     let error = max_distance(&posed_at(app, app.doc.asset(), pose), &sculpt);
     assert!(error <= 1e-5 * size, "after redo: {error}");
 
+    // Saved, the shape is in the project's sidecar and loads back as the editor had it.
+    assert!(harness.state_mut().save_to(&path));
+    let loaded = posespace::rig::load_project(&path).unwrap();
+    assert!(path.with_file_name("arm.shapes.glb").is_file());
+    let app = harness.state();
+    assert_eq!(loaded.project.sculpted, app.doc.project.sculpted);
+    assert!(
+        loaded.asset.meshes == app.doc.asset().meshes,
+        "reloaded mesh differs"
+    );
+
     // A save that no longer matches the mesh is reported, naming the file; the project stays.
     let project = app.doc.project.clone();
     let half: String = text.lines().take(1500).map(|l| format!("{l}\n")).collect();
