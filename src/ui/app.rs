@@ -753,7 +753,8 @@ impl EditorApp {
         {
             self.views.modal = None;
         }
-        messages_ui(&ctx, &mut self.views.messages);
+        let top = if self.live_link.is_some() { 64.0 } else { 40.0 };
+        messages_ui(&ctx, &mut self.views.messages, top);
         if self.views.show_help {
             help_window(&ctx, &mut self.views.show_help);
         }

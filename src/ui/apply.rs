@@ -357,6 +357,10 @@ impl EditorApp {
         {
             Ok(link) => {
                 self.live_link = Some(link);
+                // Show the pose being sculpted, so that each save is seen where it was made.
+                if let Some((r, p)) = self.doc.pose_index(region, pose) {
+                    self.go_to_pose(r, p);
+                }
                 self.note(format!(
                     "{note}. Live link on: each save of the file updates the corrective."
                 ));

@@ -6,7 +6,7 @@ use super::live_link::LiveLink;
 
 /// Shows the live link's state; "Stop" pushes [`Command::StopLiveLink`].
 pub fn live_link_ui(ui: &mut egui::Ui, link: &LiveLink, commands: &mut Commands) {
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         // First, so that it stays in one place whatever the file's name and the last outcome.
         if ui
             .button("Stop")
@@ -19,12 +19,12 @@ pub fn live_link_ui(ui: &mut egui::Ui, link: &LiveLink, commands: &mut Commands)
         ui.painter()
             .circle_filled(dot.center(), 4.5, egui::Color32::from_rgb(230, 120, 40));
         ui.strong("Live link");
-        ui.label(format!(
-            "pose {}/{} from {}",
-            link.region,
-            link.pose,
-            link.file.display()
-        ));
+        let name = link.file.file_name().map_or_else(
+            || link.file.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        ui.label(format!("pose {}/{} from {name}", link.region, link.pose))
+            .on_hover_text(link.file.display().to_string());
         ui.separator();
         match &link.last {
             None => {

@@ -2,26 +2,30 @@
 
 use super::views::Message;
 
-/// The pending messages, newest last, each with a dismiss button.
-pub fn messages_ui(ctx: &egui::Context, messages: &mut Vec<Message>) {
+/// The pending messages, newest last, each with a dismiss button, in a window whose top is `top`
+/// points below the top of the screen (under the menu and any strip below it).
+pub fn messages_ui(ctx: &egui::Context, messages: &mut Vec<Message>, top: f32) {
     if messages.is_empty() {
         return;
     }
     let mut dismiss = None;
     egui::Window::new("Messages")
-        .anchor(egui::Align2::RIGHT_TOP, egui::vec2(-12.0, 40.0))
+        .anchor(egui::Align2::RIGHT_TOP, egui::vec2(-12.0, top))
         .resizable(false)
         .collapsible(false)
         .show(ctx, |ui| {
             ui.set_max_width(520.0);
             for (i, message) in messages.iter().enumerate() {
-                ui.horizontal(|ui| {
+                ui.horizontal_top(|ui| {
                     if message.error {
                         ui.colored_label(ui.visuals().error_fg_color, "error");
                     } else {
                         ui.label("note");
                     }
-                    ui.label(&message.text);
+                    // Long messages (paths, commands) wrap inside the window.
+                    ui.allocate_ui(egui::vec2(400.0, 0.0), |ui| {
+                        ui.add(egui::Label::new(&message.text).wrap());
+                    });
                     if ui.small_button("Dismiss").clicked() {
                         dismiss = Some(i);
                     }

@@ -64,7 +64,7 @@ pub fn write_sculpt_file(
     crate::fileio::write_atomically(&path, &bytes, true)
         .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
     let note = format!(
-        "Wrote {} (pose {label}). Sculpt it keeping the vertex order and save it (or run: posespace sculpt {} --pose {label} --mesh {})",
+        "Wrote {} (pose {label}). Sculpt it keeping the vertex order and save it; without the editor, `posespace sculpt {} --pose {label} --mesh {}` does the same",
         path.display(),
         project_path.display(),
         path.display()
@@ -101,6 +101,10 @@ pub fn import_sculpt(
         &SculptOptions::default(),
     )
     .map_err(|e| format!("{}: {e}", file.display()))?;
+    if outcome.moved == 0 && outcome.replaces {
+        // Saved as exported (or saved again unchanged): the pose keeps the shape it has.
+        return Ok(format!("pose {label}: the sculpt changes nothing"));
+    }
     let source = doc.shared_source();
     let mesh = source
         .meshes
