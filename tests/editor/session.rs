@@ -251,6 +251,15 @@ fn coverage_fraction(harness: &mut Harness<'static, EditorApp>) -> f64 {
         .fraction
 }
 
+/// Scrolls the button `label` into view, then clicks it and lets the editor settle.
+fn scroll_and_click(harness: &mut Harness<'static, EditorApp>, label: &str) {
+    harness.get_by_label(label).scroll_to_me();
+    // Scrolling is animated: let it come to rest before clicking where the button is.
+    harness.run_steps(20);
+    harness.get_by_label(label).click();
+    settle(harness);
+}
+
 #[test]
 fn the_widest_hull_corner_raises_the_coverage_and_sculpt_next_adds_its_pose() {
     let mut harness = editor();
@@ -258,11 +267,7 @@ fn the_widest_hull_corner_raises_the_coverage_and_sculpt_next_adds_its_pose() {
     let before = coverage_fraction(&mut harness);
     assert!(before > 0.0 && before < 1.0, "demo coverage {before}");
     harness.get_by_label_contains("Widest hull:");
-    harness.get_by_label("Add this corner").scroll_to_me();
-    // Scrolling is animated: let it come to rest before clicking where the button is.
-    harness.run_steps(20);
-    harness.get_by_label("Add this corner").click();
-    settle(&mut harness);
+    scroll_and_click(&mut harness, "Add this corner");
     let poses = &harness.state().doc.project.regions[0].poses;
     assert_eq!(poses.last().map(|p| p.name.as_str()), Some("corner"));
     let corner = poses.last().unwrap().values.clone();
@@ -279,10 +284,7 @@ fn the_widest_hull_corner_raises_the_coverage_and_sculpt_next_adds_its_pose() {
         .and_then(|r| r.sculpt_next.clone())
         .expect("a Sculpt next suggestion");
     harness.get_by_label_contains("Sculpt next:");
-    harness.get_by_label("Add this pose").scroll_to_me();
-    harness.run_steps(20);
-    harness.get_by_label("Add this pose").click();
-    settle(&mut harness);
+    scroll_and_click(&mut harness, "Add this pose");
     let poses = &harness.state().doc.project.regions[0].poses;
     assert_eq!(poses.last().map(|p| p.name.as_str()), Some("suggested"));
     assert_eq!(poses.last().unwrap().values, next.pose);
