@@ -429,10 +429,22 @@ impl EditorApp {
             .project_path
             .clone()
             .unwrap_or_else(|| PathBuf::from("untitled"));
-        let project = match crate::rig::parse_project(&label, &sidecar.project) {
+        let mut project = match crate::rig::parse_project(&label, &sidecar.project) {
             Ok(p) => p,
             Err(e) => return self.error(format!("the autosave could not be read: {e}")),
         };
+        let name = sidecar
+            .project_path
+            .as_deref()
+            .map(crate::rig::sidecar::sidecar_name)
+            .or_else(|| project.sculpted.file.clone());
+        match autosave::read_shapes(sidecar, name) {
+            Ok(Some(shapes)) => project.sculpted = shapes,
+            Ok(None) => {}
+            Err(e) => self.error(format!(
+                "the autosave's sculpted shapes could not be read, recovering without them: {e}"
+            )),
+        }
         let asset = match &sidecar.mesh_path {
             Some(mesh) => crate::mesh::import_mesh_file(mesh).map_err(|e| e.to_string()),
             None => crate::mesh::import_gltf_slice(DEMO_MESH_GLB, None, "demo_arm.glb")

@@ -77,3 +77,53 @@ fn unsaved_changes_are_autosaved_and_offered_back_at_the_next_start() {
     let sidecar = std::fs::read_to_string(config.path().join("untitled.autosave")).unwrap();
     assert!(sidecar.contains("pose1"));
 }
+
+#[test]
+fn a_sculpt_not_yet_saved_is_autosaved_and_recovered_with_its_shape() {
+    use posespace::mesh::{deform, posed_file_meshes};
+    use posespace::rig::PoseDriver;
+    use posespace::rig::sculpt::pose_values;
+    let config = tempfile::tempdir().unwrap();
+    let (sculpted, meshes) = {
+        let mut harness = editor(config.path().to_owned(), false);
+        harness.run_steps(2);
+        let app = harness.state_mut();
+        let name = app.doc.project.regions[0].poses[1].name.clone();
+        let project = app.doc.project.clone();
+        let asset = app.doc.asset().clone();
+        let mut driver = PoseDriver::new(&project, &asset).unwrap();
+        let (scene, _) = driver.pose(&project, &asset, &pose_values(&project, 0, 1));
+        let mut sculpt: Vec<glam::Vec3> = posed_file_meshes(&asset, &deform(&asset, &scene))
+            .into_iter()
+            .flat_map(|m| m.positions)
+            .collect();
+        for p in sculpt.iter_mut().step_by(5) {
+            p.y += 0.01;
+        }
+        let note = posespace::ui::sculpt_pose::import_sculpt(
+            &mut app.doc,
+            "arm",
+            &name,
+            std::path::Path::new("sculpt.obj"),
+            &sculpt,
+        )
+        .unwrap();
+        assert!(note.contains("vertices sculpted"), "{note}");
+        harness.run_steps(3);
+        let doc = &harness.state().doc;
+        assert!(doc.is_dirty());
+        (
+            doc.project.sculpted.meshes.clone(),
+            doc.asset().meshes.clone(),
+        )
+        // The editor "crashes" here.
+    };
+    assert!(config.path().join("untitled.autosave.shapes.glb").is_file());
+    let mut harness = editor(config.path().to_owned(), false);
+    harness.run_steps(2);
+    harness.get_by_label("Recover").click();
+    harness.run_steps(3);
+    let doc = &harness.state().doc;
+    assert_eq!(doc.project.sculpted.meshes, sculpted, "the shape came back");
+    assert!(doc.asset().meshes == meshes, "and the mesh shows it");
+}
