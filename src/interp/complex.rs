@@ -34,6 +34,9 @@ pub(crate) struct Complex {
     pub symmetric: bool,
     /// Start simplices for unrelated queries.
     pub grid: StartGrid,
+    /// Per simplex: a bound above which a smallest barycentric coordinate certifies that no other
+    /// simplex holds the point within the walk's tolerance ([`unique_bounds`]).
+    pub unique: Vec<f64>,
 }
 
 /// The boundary of the triangulated region: facets of simplices with no neighbour.
@@ -179,7 +182,9 @@ impl Complex {
             hull: Hull::default(),
             symmetric,
             grid: StartGrid::default(),
+            unique: Vec::new(),
         };
+        complex.unique = unique_bounds(&complex.coords, dim, &complex.affine);
         complex.hull = complex.build_hull();
         complex.grid = complex.build_grid();
         complex
@@ -408,6 +413,64 @@ fn affine_maps_k<const K: usize>(coords: &[f64], simplices: &[u32]) -> Vec<f64> 
         }
     }
     affine
+}
+
+/// Per simplex, the bound [`Complex::unique`]: `G_s · D · (1e-9 + 1e-10 · G · D)`, with `D` the diagonal
+/// of the vertices' bounding box, `G_s` the largest barycentric gradient of the simplex and `G` the
+/// largest of all.
+///
+/// Why it certifies: all barycentric coordinates of `z` in `s` at least `m` put `z` at least `m / G_s`
+/// inside `s`, so at that distance from every other simplex `n` (the simplices tile without overlap). A
+/// walk accepts `n` when its computed coordinates are all at least `-1e-12`; the exact ones are then
+/// at least `-1e-12 - e` with a rounding error `e` below `1e-13 · G · D`, which puts `z` within
+/// `4 (k + 1) (1e-12 + e) D < 1e-9 · D · (1 + 0.1 · G · D)` of `n`. So `m` above the bound means no
+/// other simplex can be accepted, and a walk from anywhere ends in `s`.
+fn unique_bounds(coords: &[f64], dim: usize, affine: &[f64]) -> Vec<f64> {
+    let k = dim;
+    let mut lower = [f64::INFINITY; MAX_DIM];
+    let mut upper = [f64::NEG_INFINITY; MAX_DIM];
+    for p in coords.chunks_exact(k) {
+        for c in 0..k {
+            lower[c] = lower[c].min(p[c]);
+            upper[c] = upper[c].max(p[c]);
+        }
+    }
+    let diagonal = (0..k)
+        .map(|c| (upper[c] - lower[c]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let stride = k + k * k;
+    let gradients: Vec<f64> = affine
+        .chunks_exact(stride)
+        .map(|block| {
+            let inv = &block[k..];
+            let mut first = [0.0f64; MAX_DIM];
+            let mut largest = 0.0f64;
+            for row in inv.chunks_exact(k) {
+                largest = largest.max(row.iter().map(|x| x * x).sum::<f64>());
+                for c in 0..k {
+                    first[c] -= row[c];
+                }
+            }
+            largest
+                .max(first[..k].iter().map(|x| x * x).sum::<f64>())
+                .sqrt()
+        })
+        .collect();
+    let overall = gradients.iter().copied().fold(0.0f64, f64::max);
+    let scale = diagonal * (1e-9 + 1e-10 * overall * diagonal);
+    gradients
+        .into_iter()
+        .map(|g| {
+            let bound = g * scale;
+            // A simplex whose bound is not a number (overflow) never certifies anything.
+            if bound.is_finite() {
+                bound
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect()
 }
 
 /// Inverse of a `K × K` matrix by Gauss–Jordan elimination with partial pivoting; a singular matrix

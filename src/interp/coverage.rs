@@ -72,7 +72,7 @@ pub struct Suggestion {
 pub fn coverage(space: &PoseSpace, samples: usize, seed: u64) -> Coverage {
     let d = space.dim();
     let mut rng = SplitMix64::new(seed);
-    let mut locator = Locator::for_batch();
+    let mut locator = Locator::for_unrelated();
     let mut u = vec![0.0; d];
     let mut inside = 0;
     let mut total_distance = 0.0;

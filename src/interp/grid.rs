@@ -96,22 +96,53 @@ impl StartGrid {
         grid
     }
 
+    /// The coordinate along axis `c` of the cell holding `z` (clamped into the grid).
+    #[inline]
+    fn axis_cell(&self, z: &[f64], c: usize) -> usize {
+        let t = (z[c] - self.lower[c]) * self.cells_per_unit[c];
+        if t > 0.0 {
+            (t as usize).min(self.side - 1)
+        } else {
+            0
+        }
+    }
+
     /// The flat index of the cell holding `z` (clamped into the grid).
     #[inline]
     fn cell_of(&self, z: &[f64]) -> usize {
         let mut flat = 0usize;
         let mut stride = 1usize;
         for c in 0..self.lower.len() {
-            let t = (z[c] - self.lower[c]) * self.cells_per_unit[c];
-            let i = if t > 0.0 {
-                (t as usize).min(self.side - 1)
-            } else {
-                0
-            };
-            flat += i * stride;
+            flat += self.axis_cell(z, c) * stride;
             stride *= self.side;
         }
         flat
+    }
+
+    /// Bits of a cell coordinate along one axis.
+    fn axis_bits(&self) -> u32 {
+        usize::BITS - self.side.saturating_sub(1).leading_zeros()
+    }
+
+    /// How many low bits of [`Self::morton`] can be set (at most 6 per axis, 48 in all).
+    pub fn morton_bits(&self) -> u32 {
+        self.axis_bits() * self.lower.len() as u32
+    }
+
+    /// The Morton code of the cell holding `z`: its axis coordinates' bits interleaved, so that
+    /// queries sorted by it come in runs of neighbouring cells.
+    #[inline]
+    pub fn morton(&self, z: &[f64]) -> u64 {
+        let bits = self.axis_bits() as usize;
+        let dim = self.lower.len();
+        let mut key = 0u64;
+        for c in 0..dim {
+            let i = self.axis_cell(z, c) as u64;
+            for b in 0..bits {
+                key |= ((i >> b) & 1) << (b * dim + c);
+            }
+        }
+        key
     }
 
     /// A simplex near `z`.

@@ -18,12 +18,24 @@ const INSIDE_TOLERANCE: f64 = 1e-12;
 pub struct Locator {
     pub(crate) simplex: u32,
     pub(crate) facet: u32,
-    /// For unrelated queries (batches): if the last simplex does not hold the query, restart from the
-    /// grid instead of walking from there.
-    pub(crate) unrelated: bool,
-    /// For unrelated queries: a running score of how often the last simplex held the next query, to
-    /// skip that check when the batch is in no useful order.
+    /// In a batch, how the last answer is used (`None` for a drag).
+    pub(crate) batch: Option<BatchStart>,
+    /// For [`BatchStart::Unrelated`]: a running score of how often the last simplex held the next
+    /// query, to skip that check when the queries come in no useful order.
     pub(crate) repeat_score: i32,
+}
+
+/// How a batch query uses the previous query's simplex.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum BatchStart {
+    /// Check whether it holds the query, else start from the grid (batches in the caller's order).
+    Check,
+    /// Walk from it (batches sorted along the Morton curve).
+    Walk,
+    /// Unrelated queries (the coverage estimate's random points): check it while that keeps paying
+    /// off, else start from the grid; outside the hull, start the search for the nearest hull point
+    /// from the last query's facet.
+    Unrelated,
 }
 
 impl Default for Locator {
@@ -31,17 +43,30 @@ impl Default for Locator {
         Self {
             simplex: NONE,
             facet: NONE,
-            unrelated: false,
+            batch: None,
             repeat_score: 0,
         }
     }
 }
 
 impl Locator {
-    /// A locator for a batch of unrelated queries.
-    pub(crate) fn for_batch() -> Self {
+    /// A locator for a batch: one that walks from the last answer if `sorted`, else only checks it.
+    pub(crate) fn for_batch(sorted: bool) -> Self {
         Self {
-            unrelated: true,
+            batch: Some(if sorted {
+                BatchStart::Walk
+            } else {
+                BatchStart::Check
+            }),
+            ..Self::default()
+        }
+    }
+
+    /// A locator for unrelated queries that need not match fresh ones bit for bit (the coverage
+    /// estimate).
+    pub(crate) fn for_unrelated() -> Self {
+        Self {
+            batch: Some(BatchStart::Unrelated),
             ..Self::default()
         }
     }
@@ -75,27 +100,30 @@ impl Complex {
 
     fn locate_k<const K: usize>(&self, z: &[f64], hint: &mut Locator) -> Landing {
         let valid = (hint.simplex as usize) < self.len();
-        let start = if valid && !hint.unrelated {
-            hint.simplex
-        } else {
-            // In a batch, try the last simplex while that keeps paying off (sorted queries, an
-            // animation); every 32nd query tries it anyway, so a change of order is noticed.
-            let try_last = hint.repeat_score > -8 || hint.repeat_score % 32 == 0;
-            if valid && try_last {
-                let bary = self.barycentric_k::<K>(hint.simplex as usize, z);
-                if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
-                    hint.repeat_score = (hint.repeat_score + 4).min(64);
-                    let mut bary = bary;
-                    clamp_normalize(&mut bary[..=K]);
-                    return Landing {
-                        simplex: hint.simplex,
-                        bary,
-                        outside: None,
-                    };
+        let start = match hint.batch {
+            None if valid => hint.simplex,
+            None => self.grid.start(z),
+            Some(BatchStart::Unrelated) => {
+                // Try the last simplex while that keeps paying off (sorted queries, an animation);
+                // every 32nd query tries it anyway, so a change of order is noticed.
+                let try_last = hint.repeat_score > -8 || hint.repeat_score % 32 == 0;
+                if valid && try_last {
+                    let bary = self.barycentric_k::<K>(hint.simplex as usize, z);
+                    if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
+                        hint.repeat_score = (hint.repeat_score + 4).min(64);
+                        let mut bary = bary;
+                        clamp_normalize(&mut bary[..=K]);
+                        return Landing {
+                            simplex: hint.simplex,
+                            bary,
+                            outside: None,
+                        };
+                    }
                 }
+                hint.repeat_score = (hint.repeat_score - 1).max(-1024);
+                self.grid.start(z)
             }
-            hint.repeat_score = (hint.repeat_score - 1).max(-1024);
-            self.grid.start(z)
+            Some(how) => return self.locate_batch_k::<K>(z, hint, how),
         };
         let landing = match self.walk_k::<K>(z, start) {
             Walk::Inside(s, bary) => Landing {
@@ -116,6 +144,51 @@ impl Complex {
         if let Some((f, _)) = landing.outside {
             hint.facet = f;
         }
+        landing
+    }
+
+    /// A batch query: the simplex reached from the last answer when it is certified to be the only one
+    /// holding `z` (its smallest barycentric coordinate above [`Complex::unique`]'s bound), so that a
+    /// fresh query lands there too; otherwise (near a face, outside the hull) exactly what a fresh
+    /// query finds. Either way the landing is bit for bit a fresh query's.
+    fn locate_batch_k<const K: usize>(
+        &self,
+        z: &[f64],
+        hint: &mut Locator,
+        how: BatchStart,
+    ) -> Landing {
+        let last = hint.simplex;
+        if (last as usize) < self.len() {
+            let found = match how {
+                BatchStart::Walk => match self.walk_k::<K>(z, last) {
+                    Walk::Inside(s, bary) => Some((s, bary)),
+                    Walk::Exit(_) => None,
+                },
+                BatchStart::Unrelated => None,
+                BatchStart::Check => {
+                    let mut bary = self.barycentric_k::<K>(last as usize, z);
+                    if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
+                        clamp_normalize(&mut bary[..=K]);
+                        Some((last, bary))
+                    } else {
+                        None
+                    }
+                }
+            };
+            if let Some((s, bary)) = found {
+                let low = bary[..=K].iter().copied().fold(f64::INFINITY, f64::min);
+                if low > self.unique[s as usize] {
+                    hint.simplex = s;
+                    return Landing {
+                        simplex: s,
+                        bary,
+                        outside: None,
+                    };
+                }
+            }
+        }
+        let landing = self.locate_k::<K>(z, &mut Locator::default());
+        hint.simplex = landing.simplex;
         landing
     }
 
@@ -279,7 +352,12 @@ impl Complex {
         self.landing_on_facet(f, bary, distance)
     }
 
-    fn landing_on_facet(&self, f: u32, mut bary: [f64; MAX_DIM + 1], distance: f64) -> Landing {
+    pub(super) fn landing_on_facet(
+        &self,
+        f: u32,
+        mut bary: [f64; MAX_DIM + 1],
+        distance: f64,
+    ) -> Landing {
         let (s, _) = self.hull_facet(f as usize);
         clamp_normalize(&mut bary[..=self.dim]);
         Landing {
@@ -290,7 +368,7 @@ impl Complex {
     }
 
     /// Walks over hull facets (across their ridges) to the facet that holds the boundary point `x`.
-    fn boundary_walk(&self, x: &[f64], start: u32) -> u32 {
+    pub(super) fn boundary_walk(&self, x: &[f64], start: u32) -> u32 {
         let w = self.dim + 1;
         let mut bary = [0.0; MAX_DIM + 1];
         let mut f = start;
@@ -357,38 +435,5 @@ fn clamp_normalize(bary: &mut [f64]) {
     }
     if total > 0.0 {
         bary.iter_mut().for_each(|b| *b /= total);
-    }
-}
-
-impl Complex {
-    /// For `z` outside the hull and `r` strictly inside: the landing where the segment from `r` to `z`
-    /// leaves the hull.
-    pub fn radial_exit(&self, r: &[f64], z: &[f64]) -> Option<Landing> {
-        let k = self.dim;
-        let mut best = (f64::INFINITY, NONE);
-        for f in 0..self.hull.facets.len() {
-            let n = &self.hull.normals[f * k..(f + 1) * k];
-            let along: f64 = (0..k).map(|c| n[c] * (z[c] - r[c])).sum();
-            if along <= 0.0 {
-                continue;
-            }
-            let t = (self.hull.offsets[f] - (0..k).map(|c| n[c] * r[c]).sum::<f64>()) / along;
-            if t < best.0 {
-                best = (t, f as u32);
-            }
-        }
-        if best.1 == NONE || !best.0.is_finite() {
-            return None;
-        }
-        let t = best.0.clamp(0.0, 1.0);
-        let mut x = [0.0; MAX_DIM];
-        for c in 0..k {
-            x[c] = r[c] + t * (z[c] - r[c]);
-        }
-        let distance = (0..k).map(|c| (z[c] - x[c]).powi(2)).sum::<f64>().sqrt();
-        let f = self.boundary_walk(&x[..k], best.1);
-        let mut bary = [0.0; MAX_DIM + 1];
-        self.project_onto_facet(f as usize, &x[..k], &mut bary);
-        Some(self.landing_on_facet(f, bary, distance))
     }
 }

@@ -7,6 +7,7 @@
 //! is compared with.
 
 mod affine;
+mod batch;
 mod cells;
 mod complex;
 mod coverage;
@@ -20,6 +21,7 @@ mod options;
 mod pose_space;
 mod predicates;
 mod quality;
+mod radial;
 mod random;
 mod rbf;
 mod sanity;

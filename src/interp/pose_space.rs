@@ -7,7 +7,7 @@ use super::delaunay::{NONE, TriangulationError, lexicographic_priority, triangul
 use super::error::{BuildError, QueryError};
 use super::locate::{Landing, Locator, MAX_DIM};
 use super::options::{BuildOptions, Extrapolation};
-use super::weights::{BatchWeights, Weights};
+use super::weights::{Row, Weights};
 
 /// Most DOFs a pose space may have.
 pub const MAX_DOFS: usize = MAX_DIM;
@@ -339,22 +339,20 @@ impl PoseSpace {
             return Err(QueryError::NonFinite { dof, value });
         }
         let mut u = [0.0; MAX_DOFS];
-        for (c, v) in pose.iter().enumerate() {
-            u[c] = (v - self.lower[c]) / self.width[c];
-        }
+        self.normalize_into(pose, &mut u[..self.dim]);
         Ok(self.evaluate_normalized(&u[..self.dim], locator))
     }
 
     /// Weights and location of a pose given in normalised coordinates (finite, `dim` values).
     pub fn evaluate_normalized(&self, u: &[f64], locator: &mut Locator) -> Evaluation {
-        let mut pairs = Vec::with_capacity(2 * (self.rank() + 1));
-        let mut location = self.accumulate(u, locator, &mut |s, w| pairs.push((s as usize, w)));
-        if !is_partition(pairs.iter().map(|p| p.1)) {
-            pairs.clear();
-            location = self.nearest_sample(u, &mut |s, w| pairs.push((s as usize, w)));
+        let mut row = Row::default();
+        let mut location = self.accumulate(u, locator, &mut |s, w| row.push(s, w));
+        if !is_partition(row.as_slice().iter().map(|p| p.1)) {
+            row.clear();
+            location = self.nearest_sample(u, &mut |s, w| row.push(s, w));
         }
         Evaluation {
-            weights: Weights::from_pairs(pairs),
+            weights: Weights::from_row(&mut row),
             location,
         }
     }
@@ -385,72 +383,28 @@ impl PoseSpace {
         }
     }
 
-    /// Weights of many poses (`dim` values each, row-major, in the DOFs' units) into `out`, one row per
-    /// pose. Each query starts from the grid of start simplices unless the previous query's simplex
-    /// holds it, so both unrelated poses and ordered ones (an animation) are cheap; large batches use
-    /// every core. A pose with a non-finite value gets an empty row.
-    pub fn weights_batch(&self, poses: &[f64], out: &mut BatchWeights) {
-        out.clear();
-        let count = poses.len() / self.dim;
-        let threads = std::thread::available_parallelism()
-            .map_or(1, |n| n.get())
-            .min(count / 1024)
-            .max(1);
-        if threads == 1 {
-            out.reserve(count, self.rank() + 1);
-            self.batch_into(&poses[..count * self.dim], out);
-            return;
-        }
-        let per = count.div_ceil(threads);
-        let row = self.rank() + 1;
-        let parts: Vec<BatchWeights> = std::thread::scope(|scope| {
-            let handles: Vec<_> = poses[..count * self.dim]
-                .chunks(per * self.dim)
-                .map(|chunk| {
-                    scope.spawn(move || {
-                        let mut part = BatchWeights::default();
-                        part.clear();
-                        part.reserve(chunk.len() / self.dim, row);
-                        self.batch_into(chunk, &mut part);
-                        part
-                    })
-                })
-                .collect();
-            handles.into_iter().filter_map(|h| h.join().ok()).collect()
-        });
-        out.reserve(count, row);
-        for part in parts {
-            let base = out.samples.len();
-            out.samples.extend_from_slice(&part.samples);
-            out.values.extend_from_slice(&part.values);
-            out.offsets
-                .extend(part.offsets[1..].iter().map(|o| o + base));
+    /// The pose space in working coordinates (`None` for a single sample).
+    pub(super) fn complex(&self) -> Option<&Complex> {
+        self.complex.as_ref()
+    }
+
+    /// Normalised coordinates of `pose` into `u` (`dim` values each), the arithmetic every query uses.
+    #[inline]
+    pub(super) fn normalize_into(&self, pose: &[f64], u: &mut [f64]) {
+        for c in 0..self.dim {
+            u[c] = (pose[c] - self.lower[c]) / self.width[c];
         }
     }
 
-    fn batch_into(&self, poses: &[f64], out: &mut BatchWeights) {
-        let mut locator = Locator::for_batch();
-        let mut u = [0.0; MAX_DIM];
-        let mut row: Vec<(u32, f64)> = Vec::with_capacity(4 * (self.rank() + 1));
-        for pose in poses.chunks_exact(self.dim) {
-            row.clear();
-            if pose.iter().all(|v| v.is_finite()) {
-                for c in 0..self.dim {
-                    u[c] = (pose[c] - self.lower[c]) / self.width[c];
-                }
-                self.accumulate(&u[..self.dim], &mut locator, &mut |s, w| row.push((s, w)));
-                if !is_partition(row.iter().map(|p| p.1)) {
-                    row.clear();
-                    self.nearest_sample(&u[..self.dim], &mut |s, w| row.push((s, w)));
-                }
-            }
-            push_row(&mut row, out);
-        }
+    /// Working coordinates of a normalised point (its orthogonal projection onto the samples' subspace).
+    #[inline]
+    pub(super) fn project_working(&self, u: &[f64], z: &mut [f64]) {
+        self.frame.project(u, z);
     }
 
     /// Evaluates a normalised pose and reports `(sample, weight)` contributions (possibly repeating a
     /// sample) to `emit`.
-    fn accumulate(
+    pub(super) fn accumulate(
         &self,
         u: &[f64],
         locator: &mut Locator,
@@ -492,10 +446,11 @@ impl PoseSpace {
             }
             Extrapolation::Radial => {
                 if let Some(rest) = self.rest
-                    && landing.outside.is_some()
+                    && let Some((near, _)) = landing.outside
                 {
-                    let r = complex.vertex(rest as u32).to_vec();
-                    if let Some(exit) = complex.radial_exit(&r, &z[..k]) {
+                    let mut r = [0.0; MAX_DIM];
+                    r[..k].copy_from_slice(complex.vertex(rest as u32));
+                    if let Some(exit) = complex.radial_exit(&r[..k], &z[..k], near) {
                         landing = exit;
                     }
                 }
@@ -510,7 +465,7 @@ impl PoseSpace {
     /// faded to the rest pose in [`Extrapolation::Fade`] by its distance. Never reached for ordinary
     /// inputs; keeps the promise that weights are in `[0, 1]` and sum to 1.
     #[cold]
-    fn nearest_sample(&self, u: &[f64], emit: &mut impl FnMut(u32, f64)) -> Location {
+    pub(super) fn nearest_sample(&self, u: &[f64], emit: &mut impl FnMut(u32, f64)) -> Location {
         let mut pulled = [0.0; MAX_DIM];
         let (u, moved) = self.far.pull(u, &mut pulled);
         let (nearest, squared) = (0..self.n_samples)
@@ -683,7 +638,7 @@ fn spread_landing(
 }
 
 /// Whether `weights` are finite, in `[0, 1]` and sum to 1 (to 1e-9), as every evaluation promises.
-fn is_partition(weights: impl Iterator<Item = f64>) -> bool {
+pub(super) fn is_partition(weights: impl Iterator<Item = f64>) -> bool {
     let mut total = 0.0;
     for w in weights {
         if !(w.is_finite() && (0.0..=1.0 + 1e-9).contains(&w)) {
@@ -692,23 +647,6 @@ fn is_partition(weights: impl Iterator<Item = f64>) -> bool {
         total += w;
     }
     (total - 1.0).abs() <= 1e-9
-}
-
-fn push_row(row: &mut [(u32, f64)], out: &mut BatchWeights) {
-    row.sort_unstable_by_key(|e| e.0);
-    let mut last = u32::MAX;
-    for &(s, w) in row.iter() {
-        if s == last {
-            if let Some(v) = out.values.last_mut() {
-                *v += w;
-            }
-        } else {
-            out.samples.push(s);
-            out.values.push(w);
-            last = s;
-        }
-    }
-    out.offsets.push(out.samples.len());
 }
 
 fn normalisation<S: AsRef<[f64]>>(

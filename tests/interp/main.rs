@@ -5,6 +5,7 @@
 
 mod against_scipy;
 mod against_spade;
+mod batch;
 mod bench_inputs;
 mod cases;
 mod far_queries;
