@@ -132,7 +132,12 @@ impl PoseSpace {
         work.rank.clear();
         work.rank.resize(n, 0);
         let mut locator = Locator::for_batch(true);
-        for (at, &(_, i)) in work.keys.iter().enumerate() {
+        let mut previous = u64::MAX;
+        for (at, &(key, i)) in work.keys.iter().enumerate() {
+            // Walk from the last answer within a grid cell; into a new cell, the cell's own start
+            // simplex is nearer (a query's Morton neighbour may be several cells away).
+            locator.walk_from_last(key == previous);
+            previous = key;
             let i = i as usize;
             let pose = &poses[i * dim..(i + 1) * dim];
             work.sorted

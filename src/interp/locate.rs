@@ -2,7 +2,7 @@
 
 use super::complex::Complex;
 use super::delaunay::NONE;
-use super::nearest::nearest_point_of_hull;
+use super::nearest::nearest_point_of_hull_k;
 
 /// Largest working dimension.
 pub(crate) const MAX_DIM: usize = 8;
@@ -60,6 +60,16 @@ impl Locator {
             }),
             ..Self::default()
         }
+    }
+
+    /// For a batch: whether the next query walks from the last answer or only checks it.
+    #[inline]
+    pub(crate) fn walk_from_last(&mut self, walk: bool) {
+        self.batch = Some(if walk {
+            BatchStart::Walk
+        } else {
+            BatchStart::Check
+        });
     }
 
     /// A locator for unrelated queries that need not match fresh ones bit for bit (the coverage
@@ -137,7 +147,7 @@ impl Complex {
                 } else {
                     facet
                 };
-                self.clamp_to_hull(z, first, facet)
+                self.clamp_to_hull_k::<K>(z, first, facet)
             }
         };
         hint.simplex = landing.simplex;
@@ -217,6 +227,7 @@ impl Complex {
     }
 
     /// A visibility walk towards `z` from simplex `start`.
+    #[inline(always)]
     pub(crate) fn walk_k<const K: usize>(&self, z: &[f64], start: u32) -> Walk {
         let mut s = start as usize;
         let max_steps = 64 + 4 * self.len();
@@ -308,22 +319,44 @@ impl Complex {
         }
     }
 
+    /// [`Self::project_onto_facet`] for a working dimension `K` known at compile time (the same
+    /// arithmetic).
+    #[inline]
+    fn project_onto_facet_k<const K: usize>(
+        &self,
+        f: usize,
+        x: &[f64],
+        bary: &mut [f64; MAX_DIM + 1],
+    ) {
+        let w = K + 1;
+        let (s, slot) = self.hull_facet(f);
+        let b = self.barycentric_k::<K>(s, x);
+        let along = b[slot];
+        let c = &self.hull.projection[f * w..(f + 1) * w];
+        for j in 0..w {
+            bary[j] = if j == slot { 0.0 } else { b[j] - along * c[j] };
+        }
+    }
+
     /// The nearest hull point of `z` (outside), as a landing on a hull facet. `first` is where to start
     /// looking, `exit` the facet the walk left through.
-    fn clamp_to_hull(&self, z: &[f64], first: u32, exit: u32) -> Landing {
-        let k = self.dim;
+    fn clamp_to_hull_k<const K: usize>(&self, z: &[f64], first: u32, exit: u32) -> Landing {
+        let k = K;
         let mut bary = [0.0; MAX_DIM + 1];
         // Fast path: the orthogonal projection onto a facet that `z` is beyond, landing inside it, is the
         // nearest hull point (the facet's normal is the normal cone there). Look for one near where the
         // last query landed, then near where the walk left the hull.
         let w = k + 1;
-        for from in [first, exit] {
+        for (pass, from) in [first, exit].into_iter().enumerate() {
+            if pass == 1 && from == first {
+                break; // the same search again would fail the same way
+            }
             let mut f = from;
             for _ in 0..(2 * k + 2) {
                 let n = &self.hull.normals[f as usize * k..(f as usize + 1) * k];
                 let h: f64 =
                     (0..k).map(|c| n[c] * z[c]).sum::<f64>() - self.hull.offsets[f as usize];
-                self.project_onto_facet(f as usize, z, &mut bary);
+                self.project_onto_facet_k::<K>(f as usize, z, &mut bary);
                 let (_, slot) = self.hull_facet(f as usize);
                 let mut low = (usize::MAX, -INSIDE_TOLERANCE);
                 for j in 0..w {
@@ -345,10 +378,10 @@ impl Complex {
             }
         }
         let mut x = [0.0; MAX_DIM];
-        nearest_point_of_hull(&self.hull.sample_coords, z, &mut x[..k]);
+        nearest_point_of_hull_k::<K>(&self.hull.sample_coords, z, &mut x[..k]);
         let distance = (0..k).map(|c| (x[c] - z[c]).powi(2)).sum::<f64>().sqrt();
         let f = self.boundary_walk(&x[..k], exit);
-        self.project_onto_facet(f as usize, &x[..k], &mut bary);
+        self.project_onto_facet_k::<K>(f as usize, &x[..k], &mut bary);
         self.landing_on_facet(f, bary, distance)
     }
 

@@ -9,8 +9,28 @@ const MAX_SUPPORT: usize = 9;
 
 /// Nearest point to `z` of the convex hull of `vertices` (each `z.len()` coordinates, row-major), written
 /// into `out`.
+#[cfg(test)]
 pub(crate) fn nearest_point_of_hull(vertices: &[f64], z: &[f64], out: &mut [f64]) {
-    let k = z.len();
+    match z.len() {
+        1 => nearest_point_of_hull_k::<1>(vertices, z, out),
+        2 => nearest_point_of_hull_k::<2>(vertices, z, out),
+        3 => nearest_point_of_hull_k::<3>(vertices, z, out),
+        4 => nearest_point_of_hull_k::<4>(vertices, z, out),
+        5 => nearest_point_of_hull_k::<5>(vertices, z, out),
+        6 => nearest_point_of_hull_k::<6>(vertices, z, out),
+        7 => nearest_point_of_hull_k::<7>(vertices, z, out),
+        _ => nearest_point_of_hull_k::<8>(vertices, z, out),
+    }
+}
+
+/// [`nearest_point_of_hull`] for a dimension `K = z.len()` known at compile time (the same arithmetic,
+/// with the loops over coordinates unrolled).
+pub(crate) fn nearest_point_of_hull_k<const K: usize>(
+    vertices: &[f64],
+    z: &[f64],
+    out: &mut [f64],
+) {
+    let k = K;
     let n = vertices.len() / k;
     let p = |i: usize, c: usize| vertices[i * k + c] - z[c];
     let mut scale = 0.0f64;

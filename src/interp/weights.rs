@@ -4,8 +4,9 @@
 /// dimension, the common case (a dragged pose is evaluated every frame).
 const INLINE: usize = 9;
 
-/// Contributions a [`Row`] collects without a heap allocation.
-const ROW_INLINE: usize = 2 * INLINE;
+/// Contributions a [`Row`] collects without a heap allocation (more only where a co-spherical cell's
+/// centroid shares its weight).
+const ROW_INLINE: usize = 12;
 
 /// The weights of one pose: `(sample, weight)` pairs sorted by sample, each weight positive, summing
 /// to 1. Inside a simplex at most `k + 1` samples are on; in a co-spherical cell, the cell's vertices.
