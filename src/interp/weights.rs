@@ -175,7 +175,8 @@ impl Row {
         }
         let entries = &mut pairs[..kept];
         let total: f64 = entries.iter().map(|e| e.1).sum();
-        if total > 0.0 {
+        // Dividing by exactly 1 changes no bit: skipped.
+        if total > 0.0 && total != 1.0 {
             entries.iter_mut().for_each(|e| e.1 /= total);
         }
         &pairs[..kept]
