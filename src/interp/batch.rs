@@ -15,8 +15,10 @@ use super::weights::{BatchWeights, BatchWork, Row, Table};
 const PER_THREAD: usize = 2048;
 
 /// Fewest simplices for which a batch is sorted along the Morton curve before it is walked: below
-/// that the whole complex stays in cache and the grid's start simplex is a step or two away.
-const SORT_SIMPLICES: usize = 512;
+/// that the complex stays in cache and the grid's start simplex is a step or two away, so the sort
+/// costs more than it saves (measured: it pays at d = 6, N = 200, 62,270 simplices, not at d = 6,
+/// N = 50, 5,255).
+const SORT_SIMPLICES: usize = 8192;
 
 impl PoseSpace {
     /// Weights of many poses (`dim` values each, row-major, in the DOFs' units) into `out`, one row per

@@ -64,9 +64,13 @@ fn random_poses(d: usize, m: usize, seed: u64, lo: f64, hi: f64) -> Vec<f64> {
 
 #[test]
 fn sorted_and_unsorted_batches_match_single_queries_bit_for_bit() {
-    // Small complexes take the unsorted path, large ones (d = 4..5, 120 poses) the Morton sort.
-    for (d, n) in [(2, 10), (2, 300), (3, 40), (4, 120), (5, 120)] {
+    // Small complexes take the unsorted path, large ones (d = 5, 200 poses: 16,000 simplices) the
+    // Morton sort.
+    for (d, n) in [(2, 10), (2, 300), (3, 40), (4, 120), (5, 200)] {
         let space = unit_space(d, n, 100 + d as u64, Extrapolation::Clamp);
+        if n == 200 {
+            assert!(space.num_simplices() > 8192, "{}", space.num_simplices());
+        }
         let poses = random_poses(d, 5000, 7 + d as u64, 0.0, 1.0);
         let mut batch = BatchWeights::default();
         space.weights_batch(&poses, &mut batch);
@@ -76,7 +80,7 @@ fn sorted_and_unsorted_batches_match_single_queries_bit_for_bit() {
 
 #[test]
 fn poses_on_faces_and_vertices_get_the_single_answer_in_any_order() {
-    for (d, n) in [(2, 12), (2, 400), (3, 60), (4, 90), (6, 30)] {
+    for (d, n) in [(2, 12), (2, 400), (3, 60), (4, 90), (6, 30), (5, 200)] {
         let space = unit_space(d, n, 200 + d as u64, Extrapolation::Clamp);
         let mut poses = poses_on_faces(&space, 3000);
         // Interleave random poses so that each face pose is reached from somewhere else.
@@ -157,7 +161,7 @@ fn empty_and_one_pose_batches() {
 
 #[test]
 fn an_invalid_pose_gets_the_single_querys_empty_row_and_error() {
-    for (d, n) in [(2, 10), (4, 120)] {
+    for (d, n) in [(2, 10), (5, 200)] {
         let space = unit_space(d, n, 13, Extrapolation::Clamp);
         let mut poses = random_poses(d, 5000, 17, 0.0, 1.0);
         poses[37 * d + 1] = f64::NAN;
