@@ -260,28 +260,25 @@ impl Document {
 
     /// Undoes the last edit; returns whether there was one.
     pub fn undo(&mut self) -> bool {
-        match self.history.undo(&self.snapshot(), self.content) {
-            Some((snapshot, content)) => {
-                self.restore(snapshot);
-                self.content = content;
-                self.after_change();
-                true
-            }
-            None => false,
-        }
+        let step = self.history.undo(&self.snapshot(), self.content);
+        self.go_to(step)
     }
 
     /// Redoes the last undone edit; returns whether there was one.
     pub fn redo(&mut self) -> bool {
-        match self.history.redo(&self.snapshot(), self.content) {
-            Some((snapshot, content)) => {
-                self.restore(snapshot);
-                self.content = content;
-                self.after_change();
-                true
-            }
-            None => false,
-        }
+        let step = self.history.redo(&self.snapshot(), self.content);
+        self.go_to(step)
+    }
+
+    /// Restores the state an undo or redo step gives back (with its content id), if there was one.
+    fn go_to(&mut self, step: Option<(Snapshot, u64)>) -> bool {
+        let Some((snapshot, content)) = step else {
+            return false;
+        };
+        self.restore(snapshot);
+        self.content = content;
+        self.after_change();
+        true
     }
 
     fn after_change(&mut self) {
