@@ -552,12 +552,19 @@ impl<'a, const W: usize> Builder<'a, W> {
                 }
             }
         }
+        // Each new cell has `q` in the slot of the vertex it replaces, so it keeps its old cell's
+        // orientation: the cavity is a ball of the (finite and ghost) cells, and coning its boundary
+        // from `q` slot for slot orients every new cell like the cell it came from. Ghosts need no
+        // test (debug builds check it).
         let mut last_finite = NONE;
         for &(new, _, _) in &created {
-            if self.cells[new as usize].infinite_slot().is_some() {
-                self.orient_ghost(new)?;
-            } else {
-                last_finite = new;
+            match self.cells[new as usize].infinite_slot() {
+                Some(slot) => debug_assert_eq!(
+                    self.orient_with(new, slot, &self.inner),
+                    Ordering::Less,
+                    "a new ghost cell is oriented like its old cell"
+                ),
+                None => last_finite = new,
             }
         }
         for &c in &self.conflicts {

@@ -31,6 +31,9 @@ fn filtered_det_sign<const N: usize>(
     m: &mut [[f64; N]; N],
     row_err: &mut [f64; N],
 ) -> Option<Sign> {
+    if N <= EXPANSION_MAX_ORDER {
+        return expansion_det_sign(m, row_err);
+    }
     let mut row_max = [0.0f64; N];
     for i in 0..N {
         row_max[i] = m[i].iter().fold(0.0f64, |a, v| larger(a, v.abs()));
@@ -39,8 +42,11 @@ fn filtered_det_sign<const N: usize>(
         }
     }
     // Elimination on whole rows (the eliminated columns are zero in both rows, so this changes nothing
-    // there) keeps the inner loop fixed-length for the compiler; the multipliers go to `lower`.
-    let mut lower = [[0.0f64; N]; N];
+    // there) keeps the inner loop fixed-length for the compiler. `lu_sum[i]` accumulates
+    // `Σ_k |l_ik| max_j |u_kj|` for the row now in position `i` (it moves with its row), the part of
+    // `|L| |U|` the bound needs, so the multipliers themselves are never stored.
+    let mut lu_sum = [0.0f64; N];
+    let mut upper_max = [0.0f64; N];
     let mut negate = false;
     for k in 0..N {
         let mut pivot_row = k;
@@ -57,16 +63,21 @@ fn filtered_det_sign<const N: usize>(
         }
         if pivot_row != k {
             m.swap(k, pivot_row);
-            lower.swap(k, pivot_row);
+            lu_sum.swap(k, pivot_row);
             row_max.swap(k, pivot_row);
             row_err.swap(k, pivot_row);
             negate = !negate;
         }
         let pivot_row_values = m[k];
         let pivot = pivot_row_values[k];
+        // Row k of U is final (left of the diagonal it holds only elimination residue).
+        let largest = pivot_row_values[k..]
+            .iter()
+            .fold(0.0f64, |a, v| larger(a, v.abs()));
+        upper_max[k] = largest;
         for r in k + 1..N {
             let factor = m[r][k] / pivot;
-            lower[r][k] = factor;
+            lu_sum[r] += factor.abs() * largest;
             let row = &mut m[r];
             for c in 0..N {
                 row[c] -= factor * pivot_row_values[c];
@@ -76,9 +87,7 @@ fn filtered_det_sign<const N: usize>(
     let n = N as f64;
     let gamma = (n * UNIT_ROUNDOFF) / (1.0 - n * UNIT_ROUNDOFF);
     let mut det = 1.0f64;
-    let mut upper_max = [0.0f64; N];
     for i in 0..N {
-        upper_max[i] = m[i][i..].iter().fold(0.0f64, |a, v| larger(a, v.abs()));
         det *= m[i][i];
     }
     if !det.is_finite() || det.abs() < 1e-280 {
@@ -89,10 +98,7 @@ fn filtered_det_sign<const N: usize>(
     let mut base_product = 1.0f64;
     let mut relative = 0.0f64;
     for i in 0..N {
-        let lu_row: f64 = (0..i)
-            .map(|k| lower[i][k].abs() * upper_max[k])
-            .sum::<f64>()
-            + upper_max[i];
+        let lu_row = lu_sum[i] + upper_max[i];
         let base = row_max[i] + row_err[i];
         base_product *= base;
         relative += (row_err[i] + gamma * lu_row) / base;
@@ -105,6 +111,64 @@ fn filtered_det_sign<const N: usize>(
     if det.abs() > bound {
         let sign = det.partial_cmp(&0.0).unwrap_or(Ordering::Equal);
         Some(if negate { sign.reverse() } else { sign })
+    } else {
+        None
+    }
+}
+
+/// Largest order whose determinant is expanded by minors instead of eliminated. Measured on the build
+/// benchmark: with 3 (the in-sphere test in 2-D, orientation in 3-D) d = 3, N = 1000 took 11.2 ms
+/// against 11.7 ms with 4 and 12.2 ms with elimination throughout; at d = 4, N = 200 4 gained nothing
+/// (9.3 ms either way) and 5 lost (12.0 ms).
+const EXPANSION_MAX_ORDER: usize = 3;
+
+/// [`filtered_det_sign`] by cofactor expansion, for small `N`.
+///
+/// The minors of the bottom rows are built up by column subsets (`det[S]` for the bottom `|S|` rows
+/// and the columns in `S`), each expanded along its top row, with the permanent of `|A| + R` (`R` the
+/// rows' input error) alongside. A minor of order `r` summed this way carries rounding error at most
+/// `γ_{m_r} perm`, `m_1 = 0`, `m_r = m_{r-1} + r` (one product and `r - 1` additions per level), and
+/// the input error moves the determinant by at most `perm(|A| + R) - perm(|A|)`, which is tracked as
+/// its own sum (`delta`) so that it is not a difference of two rounded numbers.
+#[inline]
+fn expansion_det_sign<const N: usize>(m: &[[f64; N]; N], row_err: &[f64; N]) -> Option<Sign> {
+    const SUBSETS: usize = 1 << EXPANSION_MAX_ORDER;
+    let mut det = [0.0f64; SUBSETS];
+    let mut perm = [0.0f64; SUBSETS];
+    let mut delta = [0.0f64; SUBSETS];
+    det[0] = 1.0;
+    perm[0] = 1.0;
+    for mask in 1usize..(1 << N) {
+        let row = N - mask.count_ones() as usize;
+        let err = row_err[row];
+        let (mut d, mut p, mut e) = (0.0f64, 0.0f64, 0.0f64);
+        let mut negative = false;
+        for j in 0..N {
+            if mask & (1 << j) == 0 {
+                continue;
+            }
+            let rest = mask ^ (1 << j);
+            let a = m[row][j];
+            let term = a * det[rest];
+            d = if negative { d - term } else { d + term };
+            p += (a.abs() + err) * perm[rest];
+            e += a.abs() * delta[rest] + err * perm[rest];
+            negative = !negative;
+        }
+        det[mask] = d;
+        perm[mask] = p;
+        delta[mask] = e;
+    }
+    let full = (1 << N) - 1;
+    let (d, p, e) = (det[full], perm[full], delta[full]);
+    if !(d.is_finite() && p.is_finite() && e.is_finite()) || p < 1e-200 {
+        return None;
+    }
+    let levels = (N * (N + 1) / 2 - 1) as f64;
+    let bound =
+        ((levels + 2.0) * UNIT_ROUNDOFF * p + e) * (1.0 + (levels + 4.0) * UNIT_ROUNDOFF) + 1e-290;
+    if d.abs() > bound {
+        d.partial_cmp(&0.0)
     } else {
         None
     }
@@ -341,6 +405,38 @@ mod tests {
                 checked += 1;
             }
         }
+    }
+
+    #[test]
+    fn the_expansion_filter_agrees_with_the_exact_sign_near_singular_matrices() {
+        // The third row a combination of the first two, exactly or up to a tiny offset: the filter
+        // must give the exact sign or decline. det [a; b; c] is the orientation of (0, a, b, c).
+        let mut seed = 3u64;
+        let (mut declined, mut decided) = (0, 0);
+        for trial in 0..2000 {
+            let a: [f64; 3] = [lcg(&mut seed), lcg(&mut seed), lcg(&mut seed)];
+            let b: [f64; 3] = [lcg(&mut seed), lcg(&mut seed), lcg(&mut seed)];
+            let (s, t) = (lcg(&mut seed), lcg(&mut seed));
+            let offset = match trial % 4 {
+                0 => 0.0,
+                1 => 0.1 * lcg(&mut seed),
+                _ => 1e-17 * lcg(&mut seed) - 5e-18,
+            };
+            let c: [f64; 3] = std::array::from_fn(|i| s * a[i] + t * b[i] + offset);
+            let exact = exact::orientation_sign(&[&[0.0; 3], &a, &b, &c]);
+            match expansion_det_sign(&[a, b, c], &[0.0; 3]) {
+                Some(sign) => {
+                    assert_eq!(sign, exact, "trial {trial}");
+                    decided += 1;
+                }
+                None => declined += 1,
+            }
+        }
+        assert!(
+            declined > 100,
+            "near-singular matrices are left to exact arithmetic"
+        );
+        assert!(decided > 400, "well-separated ones are decided");
     }
 
     #[test]
