@@ -10,6 +10,7 @@
 //! cells is split once and identically for both, so the weights agree across it.
 
 use super::delaunay::{NONE, Triangulation};
+use super::parallel;
 use super::predicates::MAX_ORDER;
 use rustc_hash::FxHashMap;
 
@@ -89,42 +90,48 @@ pub(crate) fn symmetric_subdivision(
     out
 }
 
-/// Circumspheres of the simplices from their barycentric maps: `k` center coordinates and the squared
-/// radius per simplex (stride `k + 1`), with a flag per simplex for maps too ill-conditioned to trust.
-fn circumspheres(tri: &Triangulation, points: &[f64], affine: &[f64]) -> (Vec<f64>, Vec<bool>) {
+/// Circumspheres of the simplices from their barycentric maps: `k` center coordinates, the squared
+/// radius, and 1 or 0 for whether the map is well-conditioned enough to trust (stride `k + 2`).
+fn circumspheres(tri: &Triangulation, points: &[f64], affine: &[f64]) -> Vec<f64> {
     let k = tri.dim;
     let stride = k + k * k;
-    let mut spheres = Vec::with_capacity(tri.len() * (k + 1));
-    let mut trusted = Vec::with_capacity(tri.len());
-    let mut r = [0.0f64; MAX_ORDER];
-    for s in 0..tri.len() {
-        let block = &affine[s * stride..(s + 1) * stride];
-        let (origin, inv) = block.split_at(k);
-        let v = tri.simplex(s);
-        // 2 E^T x = r with r_j = |v_j - v_0|^2, so x = E^-T r / 2.
-        let mut edge_max = 0.0f64;
-        for j in 1..=k {
-            let p = &points[v[j] as usize * k..(v[j] as usize + 1) * k];
-            let mut norm2 = 0.0;
-            for c in 0..k {
-                let e = p[c] - origin[c];
-                norm2 += e * e;
-                edge_max = edge_max.max(e.abs());
+    let mut spheres = vec![0.0; tri.len() * (k + 2)];
+    parallel::fill_chunks(&mut spheres, k + 2, |first, share| {
+        let mut r = [0.0f64; MAX_ORDER];
+        for (i, out) in share.chunks_exact_mut(k + 2).enumerate() {
+            let s = first + i;
+            let block = &affine[s * stride..(s + 1) * stride];
+            let (origin, inv) = block.split_at(k);
+            let v = tri.simplex(s);
+            // 2 E^T x = r with r_j = |v_j - v_0|^2, so x = E^-T r / 2.
+            let mut edge_max = 0.0f64;
+            for j in 1..=k {
+                let p = &points[v[j] as usize * k..(v[j] as usize + 1) * k];
+                let mut norm2 = 0.0;
+                for c in 0..k {
+                    let e = p[c] - origin[c];
+                    norm2 += e * e;
+                    edge_max = edge_max.max(e.abs());
+                }
+                r[j - 1] = norm2;
             }
-            r[j - 1] = norm2;
+            let mut r2 = 0.0;
+            for c in 0..k {
+                let x: f64 = (0..k).map(|j| inv[j * k + c] * r[j]).sum::<f64>() * 0.5;
+                out[c] = origin[c] + x;
+                r2 += x * x;
+            }
+            out[k] = r2;
+            let inv_max = inv.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let condition = edge_max * inv_max * k as f64;
+            out[k + 1] = if condition.is_finite() && condition < 1e6 && r2 > 0.0 {
+                1.0
+            } else {
+                0.0
+            };
         }
-        let mut r2 = 0.0;
-        for c in 0..k {
-            let x: f64 = (0..k).map(|j| inv[j * k + c] * r[j]).sum::<f64>() * 0.5;
-            spheres.push(origin[c] + x);
-            r2 += x * x;
-        }
-        spheres.push(r2);
-        let inv_max = inv.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let condition = edge_max * inv_max * k as f64;
-        trusted.push(condition.is_finite() && condition < 1e6 && r2 > 0.0);
-    }
-    (spheres, trusted)
+    });
+    spheres
 }
 
 /// Groups the simplices of `tri` into Delaunay cells: neighbours whose vertices are co-spherical.
@@ -139,36 +146,52 @@ fn cospherical_groups(tri: &Triangulation, points: &[f64], affine: &[f64]) -> Gr
         x
     }
     let p = |v: u32| &points[v as usize * k..(v as usize + 1) * k];
-    let (spheres, trusted) = circumspheres(tri, points, affine);
-    let mut refs: [&[f64]; MAX_ORDER] = [&[]; MAX_ORDER];
-    for s in 0..tri.len() {
-        for &t in tri.neighbors_of(s) {
-            if t == NONE || (t as usize) < s {
-                continue;
-            }
-            let simplex = tri.simplex(s);
-            let Some(back) = tri
-                .neighbors_of(t as usize)
-                .iter()
-                .position(|&x| x == s as u32)
-            else {
-                continue;
-            };
-            let opposite = tri.simplex(t as usize)[back];
-            // Cheap screen: clearly off the circumsphere of a well-shaped simplex.
-            if trusted[s] {
-                let sphere = &spheres[s * (k + 1)..(s + 1) * (k + 1)];
-                let q = p(opposite);
-                let d2: f64 = (0..k).map(|c| (q[c] - sphere[c]).powi(2)).sum();
-                let r2 = sphere[k];
-                if (d2 - r2).abs() > 1e-6 * r2 {
+    let spheres = circumspheres(tri, points, affine);
+    // Per simplex, a bit per neighbour slot of a later neighbour that is co-spherical with it (the
+    // test is independent per pair, so it runs on every core; the merging below is sequential).
+    let mut cospherical = vec![0u16; tri.len()];
+    parallel::fill_chunks(&mut cospherical, 1, |first, share| {
+        let mut refs: [&[f64]; MAX_ORDER] = [&[]; MAX_ORDER];
+        for (i, bits) in share.iter_mut().enumerate() {
+            let s = first + i;
+            for (slot, &t) in tri.neighbors_of(s).iter().enumerate() {
+                if t == NONE || (t as usize) < s {
                     continue;
                 }
+                let simplex = tri.simplex(s);
+                let Some(back) = tri
+                    .neighbors_of(t as usize)
+                    .iter()
+                    .position(|&x| x == s as u32)
+                else {
+                    continue;
+                };
+                let opposite = tri.simplex(t as usize)[back];
+                // Cheap screen: clearly off the circumsphere of a well-shaped simplex.
+                let sphere = &spheres[s * (k + 2)..(s + 1) * (k + 2)];
+                if sphere[k + 1] == 1.0 {
+                    let q = p(opposite);
+                    let d2: f64 = (0..k).map(|c| (q[c] - sphere[c]).powi(2)).sum();
+                    let r2 = sphere[k];
+                    if (d2 - r2).abs() > 1e-6 * r2 {
+                        continue;
+                    }
+                }
+                for (j, &v) in simplex.iter().enumerate() {
+                    refs[j] = p(v);
+                }
+                if relative_lifted_det(&refs[..=k], p(opposite)) <= COSPHERICAL_TOLERANCE {
+                    *bits |= 1 << slot;
+                }
             }
-            for (j, &v) in simplex.iter().enumerate() {
-                refs[j] = p(v);
-            }
-            if relative_lifted_det(&refs[..=k], p(opposite)) <= COSPHERICAL_TOLERANCE {
+        }
+    });
+    for (s, &bits) in cospherical.iter().enumerate() {
+        if bits == 0 {
+            continue;
+        }
+        for (slot, &t) in tri.neighbors_of(s).iter().enumerate() {
+            if bits & (1 << slot) != 0 {
                 let a = find(&mut parent, s as u32);
                 let b = find(&mut parent, t);
                 if a != b {

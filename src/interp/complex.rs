@@ -5,6 +5,7 @@ use super::cells::{Subdivision, determinant};
 use super::delaunay::{NONE, Triangulation};
 use super::grid::StartGrid;
 use super::locate::MAX_DIM;
+use super::parallel;
 use rustc_hash::FxHashMap;
 
 /// The triangulated pose space in its working coordinates (normalised, reduced to the affine rank).
@@ -396,22 +397,27 @@ pub(crate) fn affine_maps(coords: &[f64], dim: usize, simplices: &[u32]) -> Vec<
 }
 
 fn affine_maps_k<const K: usize>(coords: &[f64], simplices: &[u32]) -> Vec<f64> {
+    let stride = K + K * K;
     let count = simplices.len() / (K + 1);
-    let mut affine = Vec::with_capacity(count * (K + K * K));
-    for v in simplices.chunks_exact(K + 1) {
-        let origin = &coords[v[0] as usize * K..(v[0] as usize + 1) * K];
-        affine.extend_from_slice(origin);
-        let mut e = [[0.0f64; K]; K];
-        for j in 1..=K {
-            let p = &coords[v[j] as usize * K..(v[j] as usize + 1) * K];
-            for c in 0..K {
-                e[c][j - 1] = p[c] - origin[c];
+    let mut affine = vec![0.0; count * stride];
+    parallel::fill_chunks(&mut affine, stride, |first, share| {
+        let vertices = simplices.chunks_exact(K + 1).skip(first);
+        for (block, v) in share.chunks_exact_mut(stride).zip(vertices) {
+            let origin = &coords[v[0] as usize * K..(v[0] as usize + 1) * K];
+            let (head, inverse) = block.split_at_mut(K);
+            head.copy_from_slice(origin);
+            let mut e = [[0.0f64; K]; K];
+            for j in 1..=K {
+                let p = &coords[v[j] as usize * K..(v[j] as usize + 1) * K];
+                for c in 0..K {
+                    e[c][j - 1] = p[c] - origin[c];
+                }
+            }
+            for (out, row) in inverse.chunks_exact_mut(K).zip(invert(e)) {
+                out.copy_from_slice(&row);
             }
         }
-        for row in invert(e) {
-            affine.extend_from_slice(&row);
-        }
-    }
+    });
     affine
 }
 

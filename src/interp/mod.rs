@@ -19,6 +19,7 @@ mod grid;
 mod locate;
 mod nearest;
 mod options;
+mod parallel;
 mod pose_space;
 mod predicates;
 mod quality;

@@ -1,0 +1,69 @@
+//! Splitting per-simplex work of a build over the cores.
+//!
+//! The affine maps and the co-spherical screen of a large triangulation are independent per simplex,
+//! so each core takes one contiguous share and computes exactly what one thread would: the results are
+//! bit for bit the same on any number of cores. Small builds stay on the calling thread, where a spawn
+//! (tens of microseconds) would cost more than it saves.
+
+/// Fewest items worth a second thread: 4,096 simplices take about 0.2 ms (d = 3) to 1 ms (d = 6) in
+/// [`super::complex::affine_maps`], against tens of microseconds to spawn.
+pub(crate) const MIN_PARALLEL_ITEMS: usize = 4096;
+
+/// How many threads a job of `items` items gets (1 below [`MIN_PARALLEL_ITEMS`]).
+pub(crate) fn threads_for(items: usize) -> usize {
+    if items < MIN_PARALLEL_ITEMS {
+        return 1;
+    }
+    std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(items / (MIN_PARALLEL_ITEMS / 2))
+        .max(1)
+}
+
+/// Fills `out`, `stride` values per item, by calling `fill(first_item, share)` on contiguous shares,
+/// one per thread; the calling thread takes the first.
+pub(crate) fn fill_chunks<T, F>(out: &mut [T], stride: usize, fill: F)
+where
+    T: Send,
+    F: Fn(usize, &mut [T]) + Sync,
+{
+    let items = out.len() / stride.max(1);
+    let threads = threads_for(items);
+    if threads <= 1 {
+        fill(0, out);
+        return;
+    }
+    let per = items.div_ceil(threads);
+    let fill = &fill;
+    std::thread::scope(|scope| {
+        let mut shares = out.chunks_mut(per * stride).enumerate();
+        let head = shares.next();
+        for (i, share) in shares {
+            scope.spawn(move || fill(i * per, share));
+        }
+        if let Some((_, share)) = head {
+            fill(0, share);
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_item_is_filled_once_in_order() {
+        for items in [0, 1, 100, MIN_PARALLEL_ITEMS, 3 * MIN_PARALLEL_ITEMS + 7] {
+            let mut out = vec![0usize; items * 3];
+            fill_chunks(&mut out, 3, |first, share| {
+                for (j, v) in share.iter_mut().enumerate() {
+                    *v = first * 3 + j + 1;
+                }
+            });
+            assert!(
+                out.iter().enumerate().all(|(i, &v)| v == i + 1),
+                "{items} items"
+            );
+        }
+    }
+}
