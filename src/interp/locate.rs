@@ -352,7 +352,16 @@ impl Complex {
                 break; // the same search again would fail the same way
             }
             let mut f = from;
-            for _ in 0..(2 * k + 2) {
+            // The descent is deterministic: back at a facet it already left, it would go round the
+            // same cycle without landing, so it stops there (the outcome the full budget of steps gives,
+            // sooner: far outside, most descents cycle within five steps and the search falls to
+            // Wolfe's method anyway).
+            let mut seen = [NONE; 2 * MAX_DIM + 2];
+            for step in 0..(2 * k + 2) {
+                if seen[..step].contains(&f) {
+                    break;
+                }
+                seen[step] = f;
                 let n = &self.hull.normals[f as usize * k..(f as usize + 1) * k];
                 let h: f64 =
                     (0..k).map(|c| n[c] * z[c]).sum::<f64>() - self.hull.offsets[f as usize];
@@ -380,7 +389,7 @@ impl Complex {
         let mut x = [0.0; MAX_DIM];
         nearest_point_of_hull_k::<K>(&self.hull.sample_coords, z, &mut x[..k]);
         let distance = (0..k).map(|c| (x[c] - z[c]).powi(2)).sum::<f64>().sqrt();
-        let f = self.boundary_walk(&x[..k], exit);
+        let f = self.boundary_walk_k::<K>(&x[..k], exit);
         self.project_onto_facet_k::<K>(f as usize, &x[..k], &mut bary);
         self.landing_on_facet(f, bary, distance)
     }
@@ -402,12 +411,26 @@ impl Complex {
 
     /// Walks over hull facets (across their ridges) to the facet that holds the boundary point `x`.
     pub(super) fn boundary_walk(&self, x: &[f64], start: u32) -> u32 {
-        let w = self.dim + 1;
+        match self.dim {
+            1 => self.boundary_walk_k::<1>(x, start),
+            2 => self.boundary_walk_k::<2>(x, start),
+            3 => self.boundary_walk_k::<3>(x, start),
+            4 => self.boundary_walk_k::<4>(x, start),
+            5 => self.boundary_walk_k::<5>(x, start),
+            6 => self.boundary_walk_k::<6>(x, start),
+            7 => self.boundary_walk_k::<7>(x, start),
+            _ => self.boundary_walk_k::<8>(x, start),
+        }
+    }
+
+    /// [`Self::boundary_walk`] for a working dimension `K` known at compile time (the same arithmetic).
+    fn boundary_walk_k<const K: usize>(&self, x: &[f64], start: u32) -> u32 {
+        let w = K + 1;
         let mut bary = [0.0; MAX_DIM + 1];
         let mut f = start;
         let mut previous = NONE;
         for _ in 0..(64 + 4 * self.hull.facets.len()) {
-            self.project_onto_facet(f as usize, x, &mut bary);
+            self.project_onto_facet_k::<K>(f as usize, x, &mut bary);
             let (_, slot) = self.hull_facet(f as usize);
             let mut low = (usize::MAX, f64::INFINITY);
             for j in 0..w {
@@ -430,12 +453,12 @@ impl Complex {
             f = g;
         }
         // Fallback: the facet nearest `x` whose projection lands best.
-        let k = self.dim;
+        let k = K;
         let mut best = (f64::NEG_INFINITY, start);
         for g in 0..self.hull.facets.len() {
             let n = &self.hull.normals[g * k..(g + 1) * k];
             let h = ((0..k).map(|c| n[c] * x[c]).sum::<f64>() - self.hull.offsets[g]).abs();
-            self.project_onto_facet(g, x, &mut bary);
+            self.project_onto_facet_k::<K>(g, x, &mut bary);
             let (_, slot) = self.hull_facet(g);
             let low = (0..w)
                 .filter(|&j| j != slot)

@@ -32,18 +32,25 @@ pub(crate) fn nearest_point_of_hull_k<const K: usize>(
 ) {
     let k = K;
     let n = vertices.len() / k;
-    let p = |i: usize, c: usize| vertices[i * k + c] - z[c];
+    // The vertices relative to `z`, subtracted once (every major iteration scans them all).
+    let mut shifted = Vec::with_capacity(n * k);
     let mut scale = 0.0f64;
     let mut first = 0;
     let mut best = f64::INFINITY;
-    for i in 0..n {
-        let d: f64 = (0..k).map(|c| p(i, c) * p(i, c)).sum();
+    for (i, row) in vertices.chunks_exact(k).enumerate() {
+        let mut v = [0.0f64; K];
+        for c in 0..k {
+            v[c] = row[c] - z[c];
+        }
+        shifted.extend_from_slice(&v);
+        let d: f64 = v.iter().map(|x| x * x).sum();
         scale = scale.max(d);
         if d < best {
             best = d;
             first = i;
         }
     }
+    let p = |i: usize, c: usize| shifted[i * k + c];
     let tolerance = 1e-14 * scale.max(f64::MIN_POSITIVE);
     let mut support = [0usize; MAX_SUPPORT];
     let mut lambda = [0.0f64; MAX_SUPPORT];
@@ -60,11 +67,10 @@ pub(crate) fn nearest_point_of_hull_k<const K: usize>(
             break;
         }
         let (mut j, mut lowest) = (usize::MAX, f64::INFINITY);
-        for i in 0..n {
-            let row = &vertices[i * k..(i + 1) * k];
+        for (i, row) in shifted.chunks_exact(k).enumerate() {
             let mut dot = 0.0;
             for c in 0..k {
-                dot += x[c] * (row[c] - z[c]);
+                dot += x[c] * row[c];
             }
             if dot < lowest {
                 lowest = dot;
