@@ -251,7 +251,59 @@ fn lifted_filtered<const K: usize, const N: usize>(points: &[&[f64]], q: &[f64])
         // Differences are rounded once (relative u); the sum of squares within (K + 4) u.
         err[i] = UNIT_ROUNDOFF * largest + (K as f64 + 4.0) * UNIT_ROUNDOFF * norm2;
     }
+    if N == 4 {
+        let mut a = [[0.0f64; 4]; 4];
+        for i in 0..4 {
+            for j in 0..4 {
+                a[i][j] = m[i][j];
+            }
+        }
+        return lifted_sign_3d(&a);
+    }
     filtered_det_sign(&mut m, &mut err)
+}
+
+/// [`lifted_filtered`] in 3-D: the 4 × 4 lifted determinant by its Laplace expansion along the top two
+/// rows (six products of complementary 2 × 2 minors, no division and no dependency chain, where
+/// elimination pivots one column after another), with a permanent bound.
+///
+/// The bound: every entry is within a relative `ε_c` of the exact one (a rounded difference, `u`, in the
+/// first three columns; a rounded sum of squares of rounded differences, `(K + 4) u = 7 u`, in the lifted
+/// column), so the exact determinant is within `(Π_c (1 + ε_c) - 1) perm|A| < 10.5 u perm|A|` of
+/// `det A`; the expansion evaluates `det A` with at most 8 roundings on any path (product, difference,
+/// product, five additions), within `γ_8 perm|A|`, and its absolute-value twin is `perm|A|` itself
+/// (each of the 24 terms once), computed to within `γ_8` too. `20 u perm` covers the sum.
+#[inline]
+fn lifted_sign_3d(a: &[[f64; 4]; 4]) -> Option<Sign> {
+    // Columns (i, j) of the top minors, in the order of their complements below.
+    const PAIRS: [(usize, usize, usize, usize, bool); 6] = [
+        (0, 1, 2, 3, false),
+        (0, 2, 1, 3, true),
+        (0, 3, 1, 2, false),
+        (1, 2, 0, 3, false),
+        (1, 3, 0, 2, true),
+        (2, 3, 0, 1, false),
+    ];
+    let mut det = 0.0f64;
+    let mut perm = 0.0f64;
+    for (i, j, k, l, negative) in PAIRS {
+        let top = a[0][i] * a[1][j] - a[0][j] * a[1][i];
+        let top_abs = (a[0][i] * a[1][j]).abs() + (a[0][j] * a[1][i]).abs();
+        let bottom = a[2][k] * a[3][l] - a[2][l] * a[3][k];
+        let bottom_abs = (a[2][k] * a[3][l]).abs() + (a[2][l] * a[3][k]).abs();
+        let term = top * bottom;
+        det = if negative { det - term } else { det + term };
+        perm += top_abs * bottom_abs;
+    }
+    if !(det.is_finite() && perm.is_finite()) || perm < 1e-200 {
+        return None;
+    }
+    let bound = 20.0 * UNIT_ROUNDOFF * perm + 1e-290;
+    if det.abs() > bound {
+        det.partial_cmp(&0.0)
+    } else {
+        None
+    }
 }
 
 /// Where `q` lies against the circumsphere of a simplex, without tie-breaking.
@@ -437,6 +489,53 @@ mod tests {
             "near-singular matrices are left to exact arithmetic"
         );
         assert!(decided > 400, "well-separated ones are decided");
+    }
+
+    #[test]
+    fn the_3d_lifted_filter_agrees_with_the_exact_sign_near_cospherical_points() {
+        // Four points on a sphere and a fifth on it, near it (1e-16 to 1e-9 off) or anywhere: the
+        // Laplace-expansion filter must give the exact sign or decline.
+        let mut seed = 11u64;
+        let (mut declined, mut decided) = (0, 0);
+        let on_sphere = |seed: &mut u64, centre: [f64; 3], radius: f64, off: f64| -> [f64; 3] {
+            let (t, z) = (lcg(seed) * std::f64::consts::TAU, 2.0 * lcg(seed) - 1.0);
+            let r = (1.0 - z * z).sqrt();
+            let dir = [r * t.cos(), r * t.sin(), z];
+            std::array::from_fn(|c| centre[c] + (radius + off) * dir[c])
+        };
+        for trial in 0..3000 {
+            let centre = [lcg(&mut seed), lcg(&mut seed), lcg(&mut seed)];
+            let radius = 0.1 + lcg(&mut seed);
+            let points: Vec<[f64; 3]> = (0..4)
+                .map(|_| on_sphere(&mut seed, centre, radius, 0.0))
+                .collect();
+            let off = match trial % 5 {
+                0 => 0.0,
+                1 => 1e-16 * (lcg(&mut seed) - 0.5),
+                2 => 1e-12 * (lcg(&mut seed) - 0.5),
+                3 => 1e-9 * (lcg(&mut seed) - 0.5),
+                _ => lcg(&mut seed) - 0.5,
+            };
+            let q = on_sphere(&mut seed, centre, radius, off);
+            let refs: Vec<&[f64]> = points.iter().map(|p| p.as_slice()).collect();
+            let exact = exact::lifted_sign(&refs, &q);
+            let mut m = [[0.0f64; 4]; 4];
+            for (i, y) in points.iter().enumerate() {
+                let v: [f64; 3] = std::array::from_fn(|c| y[c] - q[c]);
+                m[i] = [v[0], v[1], v[2], v[0] * v[0] + v[1] * v[1] + v[2] * v[2]];
+            }
+            match lifted_sign_3d(&m) {
+                Some(sign) => {
+                    assert_eq!(sign, exact, "trial {trial}");
+                    decided += 1;
+                }
+                None => declined += 1,
+            }
+            // The dispatching predicate agrees with exact arithmetic whatever the filter did.
+            assert_eq!(lifted(&refs, &q), exact, "trial {trial}");
+        }
+        assert!(declined > 300, "co-spherical cases go to exact arithmetic");
+        assert!(decided > 1500, "clear cases are decided in f64");
     }
 
     #[test]
