@@ -26,13 +26,31 @@ const UNIT_ROUNDOFF: f64 = f64::EPSILON * 0.5;
 /// `|E| <= γ_N |L| |U|` elementwise (Higham, Thm 9.3), and for row perturbations `D`,
 /// `|det(A + D) - det(A)| <= prod(|a_i| + |d_i|) - prod |a_i|` in Euclidean row norms (Hadamard);
 /// max-norms times `sqrt(N)` bound those.
+///
+/// Orders up to [`EXPANSION_MAX_ORDER`] are expanded by minors instead, where `input_rel` bounds the
+/// input error as a relative error of the permanent (see [`expansion_det_sign`]).
 #[inline]
 fn filtered_det_sign<const N: usize>(
     m: &mut [[f64; N]; N],
     row_err: &mut [f64; N],
+    input_rel: f64,
 ) -> Option<Sign> {
     if N <= EXPANSION_MAX_ORDER {
-        return expansion_det_sign(m, row_err);
+        return expansion_det_sign(m, input_rel);
+    }
+    if N == 4 || N == 5 {
+        let mut a = [[0.0f64; 5]; 5];
+        for i in 0..N {
+            for j in 0..N {
+                a[i][j] = m[i][j];
+            }
+        }
+        return if N == 4 {
+            let a4 = std::array::from_fn(|i| std::array::from_fn(|j| a[i][j]));
+            laplace4_det_sign(&a4, input_rel)
+        } else {
+            laplace5_det_sign(&a, input_rel)
+        };
     }
     let mut row_max = [0.0f64; N];
     for i in 0..N {
@@ -116,32 +134,33 @@ fn filtered_det_sign<const N: usize>(
     }
 }
 
-/// Largest order whose determinant is expanded by minors instead of eliminated. Measured on the build
-/// benchmark: with 3 (the in-sphere test in 2-D, orientation in 3-D) d = 3, N = 1000 took 11.2 ms
-/// against 11.7 ms with 4 and 12.2 ms with elimination throughout; at d = 4, N = 200 4 gained nothing
-/// (9.3 ms either way) and 5 lost (12.0 ms).
+/// Largest order whose determinant is expanded by minors over column subsets ([`expansion_det_sign`]);
+/// orders 4 and 5 have straight-line Laplace expansions ([`laplace4_det_sign`],
+/// [`laplace5_det_sign`]), larger ones are eliminated. Measured on the build benchmark (AMD EPYC VM):
+/// with 3, d = 3, N = 1000 took 11.2 ms against 11.7 ms with 4 and 12.2 ms with elimination
+/// throughout; at d = 4, N = 200 the subset expansion at 4 gained nothing and at 5 lost (12.0 against
+/// 9.3 ms). The Laplace forms then took d = 3, N = 1000 from 10.2 to 7.6 ms and d = 4, N = 200 from
+/// 8.0 to 6.1 ms (Intel Xeon VM), where the subset expansion of order 4 or 5 still gained nothing.
 const EXPANSION_MAX_ORDER: usize = 3;
 
 /// [`filtered_det_sign`] by cofactor expansion, for small `N`.
 ///
 /// The minors of the bottom rows are built up by column subsets (`det[S]` for the bottom `|S|` rows
-/// and the columns in `S`), each expanded along its top row, with the permanent of `|A| + R` (`R` the
-/// rows' input error) alongside. A minor of order `r` summed this way carries rounding error at most
-/// `γ_{m_r} perm`, `m_1 = 0`, `m_r = m_{r-1} + r` (one product and `r - 1` additions per level), and
-/// the input error moves the determinant by at most `perm(|A| + R) - perm(|A|)`, which is tracked as
-/// its own sum (`delta`) so that it is not a difference of two rounded numbers.
+/// and the columns in `S`), each expanded along its top row, with the permanent of `|A|` alongside. A
+/// minor of order `r` summed this way carries rounding error at most `γ_{m_r} perm`, `m_1 = 0`,
+/// `m_r = m_{r-1} + r` (one product and `r - 1` additions per level). Every entry of `m` is within a
+/// relative `ε_c` of the exact matrix's (`ε_c` per column), so the exact determinant is within
+/// `(Π_c (1 + ε_c) - 1) perm|A|` of `det A`; `input_rel` bounds that factor.
 #[inline]
-fn expansion_det_sign<const N: usize>(m: &[[f64; N]; N], row_err: &[f64; N]) -> Option<Sign> {
+fn expansion_det_sign<const N: usize>(m: &[[f64; N]; N], input_rel: f64) -> Option<Sign> {
     const SUBSETS: usize = 1 << EXPANSION_MAX_ORDER;
     let mut det = [0.0f64; SUBSETS];
     let mut perm = [0.0f64; SUBSETS];
-    let mut delta = [0.0f64; SUBSETS];
     det[0] = 1.0;
     perm[0] = 1.0;
     for mask in 1usize..(1 << N) {
         let row = N - mask.count_ones() as usize;
-        let err = row_err[row];
-        let (mut d, mut p, mut e) = (0.0f64, 0.0f64, 0.0f64);
+        let (mut d, mut p) = (0.0f64, 0.0f64);
         let mut negative = false;
         for j in 0..N {
             if mask & (1 << j) == 0 {
@@ -151,27 +170,33 @@ fn expansion_det_sign<const N: usize>(m: &[[f64; N]; N], row_err: &[f64; N]) -> 
             let a = m[row][j];
             let term = a * det[rest];
             d = if negative { d - term } else { d + term };
-            p += (a.abs() + err) * perm[rest];
-            e += a.abs() * delta[rest] + err * perm[rest];
+            p += a.abs() * perm[rest];
             negative = !negative;
         }
         det[mask] = d;
         perm[mask] = p;
-        delta[mask] = e;
     }
     let full = (1 << N) - 1;
-    let (d, p, e) = (det[full], perm[full], delta[full]);
-    if !(d.is_finite() && p.is_finite() && e.is_finite()) || p < 1e-200 {
+    let (d, p) = (det[full], perm[full]);
+    if !(d.is_finite() && p.is_finite()) || p < 1e-200 {
         return None;
     }
     let levels = (N * (N + 1) / 2 - 1) as f64;
     let bound =
-        ((levels + 2.0) * UNIT_ROUNDOFF * p + e) * (1.0 + (levels + 4.0) * UNIT_ROUNDOFF) + 1e-290;
+        ((levels + 2.0) * UNIT_ROUNDOFF + input_rel) * p * (1.0 + (levels + 4.0) * UNIT_ROUNDOFF)
+            + 1e-290;
     if d.abs() > bound {
         d.partial_cmp(&0.0)
     } else {
         None
     }
+}
+
+/// A bound of `Π_c (1 + ε_c) - 1` for `columns` entries rounded once each (`ε_c = u / (1 - u)`) and
+/// `extra` more units of roundoff in one column: the sum of the `ε_c`, times a margin for the
+/// higher-order terms (the sum stays below `1e-14`, where `e^S < 1 + 1e-13`).
+fn relative_input_error(columns: usize, extra: usize) -> f64 {
+    (columns + extra) as f64 * UNIT_ROUNDOFF * 1.000_001
 }
 
 /// The larger of two non-negative numbers (no NaN handling, unlike `f64::max`).
@@ -211,7 +236,8 @@ fn orient_filtered<const K: usize>(points: &[&[f64]]) -> Option<Sign> {
         }
         err[j] = UNIT_ROUNDOFF * largest;
     }
-    filtered_det_sign(&mut m, &mut err)
+    // Every entry a difference rounded once.
+    filtered_det_sign(&mut m, &mut err, relative_input_error(K, 0))
 }
 
 /// Sign of the lifted determinant `det [y_i - q, |y_i - q|^2]_{i=0..k}`.
@@ -251,59 +277,132 @@ fn lifted_filtered<const K: usize, const N: usize>(points: &[&[f64]], q: &[f64])
         // Differences are rounded once (relative u); the sum of squares within (K + 4) u.
         err[i] = UNIT_ROUNDOFF * largest + (K as f64 + 4.0) * UNIT_ROUNDOFF * norm2;
     }
-    if N == 4 {
-        let mut a = [[0.0f64; 4]; 4];
-        for i in 0..4 {
-            for j in 0..4 {
-                a[i][j] = m[i][j];
-            }
-        }
-        return lifted_sign_3d(&a);
-    }
-    filtered_det_sign(&mut m, &mut err)
+    // Differences rounded once; the lifted column within (K + 4) u, K + 3 more than once.
+    filtered_det_sign(&mut m, &mut err, relative_input_error(N, K + 3))
 }
 
-/// [`lifted_filtered`] in 3-D: the 4 × 4 lifted determinant by its Laplace expansion along the top two
-/// rows (six products of complementary 2 × 2 minors, no division and no dependency chain, where
-/// elimination pivots one column after another), with a permanent bound.
+/// The sign of a 4 × 4 determinant by its Laplace expansion along the top two rows: six products of
+/// complementary 2 × 2 minors, straight-line code with no division, where elimination pivots one
+/// column after another with divisions on the critical path (the in-sphere test in 3-D, orientation
+/// in 4-D).
 ///
-/// The bound: every entry is within a relative `ε_c` of the exact one (a rounded difference, `u`, in the
-/// first three columns; a rounded sum of squares of rounded differences, `(K + 4) u = 7 u`, in the lifted
-/// column), so the exact determinant is within `(Π_c (1 + ε_c) - 1) perm|A| < 10.5 u perm|A|` of
-/// `det A`; the expansion evaluates `det A` with at most 8 roundings on any path (product, difference,
-/// product, five additions), within `γ_8 perm|A|`, and its absolute-value twin is `perm|A|` itself
-/// (each of the 24 terms once), computed to within `γ_8` too. `20 u perm` covers the sum.
+/// The bound: the expansion evaluates `det A` with at most 8 roundings on any path (product,
+/// difference, product, five additions), so within `γ_8 perm|A|`, and its absolute-value twin is
+/// `perm|A|` itself (each of the 24 terms once), computed to within `γ_8` too; the input error adds
+/// `input_rel perm|A|` (see [`expansion_det_sign`]).
 #[inline]
-fn lifted_sign_3d(a: &[[f64; 4]; 4]) -> Option<Sign> {
-    // Columns (i, j) of the top minors, in the order of their complements below.
-    const PAIRS: [(usize, usize, usize, usize, bool); 6] = [
-        (0, 1, 2, 3, false),
-        (0, 2, 1, 3, true),
-        (0, 3, 1, 2, false),
-        (1, 2, 0, 3, false),
-        (1, 3, 0, 2, true),
-        (2, 3, 0, 1, false),
-    ];
+fn laplace4_det_sign(a: &[[f64; 4]; 4], input_rel: f64) -> Option<Sign> {
     let mut det = 0.0f64;
     let mut perm = 0.0f64;
-    for (i, j, k, l, negative) in PAIRS {
-        let top = a[0][i] * a[1][j] - a[0][j] * a[1][i];
-        let top_abs = (a[0][i] * a[1][j]).abs() + (a[0][j] * a[1][i]).abs();
-        let bottom = a[2][k] * a[3][l] - a[2][l] * a[3][k];
-        let bottom_abs = (a[2][k] * a[3][l]).abs() + (a[2][l] * a[3][k]).abs();
+    for (i, j, k, l, negative) in TOP_PAIRS4 {
+        let (top, top_abs) = minor2(a, 0, i, j);
+        let (bottom, bottom_abs) = minor2(a, 2, k, l);
         let term = top * bottom;
         det = if negative { det - term } else { det + term };
         perm += top_abs * bottom_abs;
     }
+    certified_sign(det, perm, 8.0, input_rel)
+}
+
+/// The sign of a 5 × 5 determinant by its Laplace expansion along the top two rows: ten products of a
+/// 2 × 2 minor and its complementary 3 × 3 minor, the 3 × 3 minors expanded along their top row over
+/// the ten 2 × 2 minors of the bottom two rows (the in-sphere test in 4-D, orientation in 5-D). At most
+/// 15 roundings on any path (the bottom minors 2, the 3 × 3 minors 3 more, the product 1, nine
+/// additions); otherwise as [`laplace4_det_sign`].
+#[inline]
+fn laplace5_det_sign(a: &[[f64; 5]; 5], input_rel: f64) -> Option<Sign> {
+    let mut bottom = [(0.0f64, 0.0f64); 10];
+    for (p, &(l, m)) in PAIRS5.iter().enumerate() {
+        bottom[p] = minor2(a, 3, l, m);
+    }
+    let mut det = 0.0f64;
+    let mut perm = 0.0f64;
+    for (p, &(i, j)) in PAIRS5.iter().enumerate() {
+        let (k, l, m) = COMPLEMENTS5[p];
+        let (kl, lm, km) = (pair5(k, l), pair5(l, m), pair5(k, m));
+        let row = &a[2];
+        let middle = row[k] * bottom[lm].0 - row[l] * bottom[km].0 + row[m] * bottom[kl].0;
+        let middle_abs =
+            row[k].abs() * bottom[lm].1 + row[l].abs() * bottom[km].1 + row[m].abs() * bottom[kl].1;
+        let (top, top_abs) = minor2(a, 0, i, j);
+        let term = top * middle;
+        det = if (i + j) % 2 == 0 {
+            det - term
+        } else {
+            det + term
+        };
+        perm += top_abs * middle_abs;
+    }
+    certified_sign(det, perm, 15.0, input_rel)
+}
+
+/// The 2 × 2 minor of rows `r`, `r + 1` and columns `i < j`, and its permanent of absolute values.
+#[inline(always)]
+fn minor2<const N: usize>(a: &[[f64; N]; N], r: usize, i: usize, j: usize) -> (f64, f64) {
+    let (x, y) = (a[r][i] * a[r + 1][j], a[r][j] * a[r + 1][i]);
+    (x - y, x.abs() + y.abs())
+}
+
+/// The sign of `det` when the rounding of `depth` operations and the input error, both relative to
+/// the permanent `perm`, cannot flip it.
+#[inline(always)]
+fn certified_sign(det: f64, perm: f64, depth: f64, input_rel: f64) -> Option<Sign> {
     if !(det.is_finite() && perm.is_finite()) || perm < 1e-200 {
         return None;
     }
-    let bound = 20.0 * UNIT_ROUNDOFF * perm + 1e-290;
+    let bound =
+        (depth * 1.001 * UNIT_ROUNDOFF + input_rel) * perm * (1.0 + (depth + 1.0) * UNIT_ROUNDOFF)
+            + 1e-290;
     if det.abs() > bound {
         det.partial_cmp(&0.0)
     } else {
         None
     }
+}
+
+/// Column pairs of the top 2 × 2 minors of a 4 × 4 matrix, their complements, and whether the term is
+/// subtracted (the Laplace sign `(-1)^(1 + i + j)`).
+const TOP_PAIRS4: [(usize, usize, usize, usize, bool); 6] = [
+    (0, 1, 2, 3, false),
+    (0, 2, 1, 3, true),
+    (0, 3, 1, 2, false),
+    (1, 2, 0, 3, false),
+    (1, 3, 0, 2, true),
+    (2, 3, 0, 1, false),
+];
+
+/// The ten column pairs of a 5 × 5 matrix in lexicographic order.
+const PAIRS5: [(usize, usize); 10] = [
+    (0, 1),
+    (0, 2),
+    (0, 3),
+    (0, 4),
+    (1, 2),
+    (1, 3),
+    (1, 4),
+    (2, 3),
+    (2, 4),
+    (3, 4),
+];
+
+/// The complement of each pair of [`PAIRS5`], ascending.
+const COMPLEMENTS5: [(usize, usize, usize); 10] = [
+    (2, 3, 4),
+    (1, 3, 4),
+    (1, 2, 4),
+    (1, 2, 3),
+    (0, 3, 4),
+    (0, 2, 4),
+    (0, 2, 3),
+    (0, 1, 4),
+    (0, 1, 3),
+    (0, 1, 2),
+];
+
+/// The index in [`PAIRS5`] of the pair `i < j`.
+#[inline(always)]
+const fn pair5(i: usize, j: usize) -> usize {
+    i * (9 - i) / 2 + j - i - 1
 }
 
 /// Where `q` lies against the circumsphere of a simplex, without tie-breaking.
@@ -476,7 +575,7 @@ mod tests {
             };
             let c: [f64; 3] = std::array::from_fn(|i| s * a[i] + t * b[i] + offset);
             let exact = exact::orientation_sign(&[&[0.0; 3], &a, &b, &c]);
-            match expansion_det_sign(&[a, b, c], &[0.0; 3]) {
+            match expansion_det_sign(&[a, b, c], 0.0) {
                 Some(sign) => {
                     assert_eq!(sign, exact, "trial {trial}");
                     decided += 1;
@@ -492,50 +591,94 @@ mod tests {
     }
 
     #[test]
-    fn the_3d_lifted_filter_agrees_with_the_exact_sign_near_cospherical_points() {
-        // Four points on a sphere and a fifth on it, near it (1e-16 to 1e-9 off) or anywhere: the
-        // Laplace-expansion filter must give the exact sign or decline.
-        let mut seed = 11u64;
-        let (mut declined, mut decided) = (0, 0);
-        let on_sphere = |seed: &mut u64, centre: [f64; 3], radius: f64, off: f64| -> [f64; 3] {
-            let (t, z) = (lcg(seed) * std::f64::consts::TAU, 2.0 * lcg(seed) - 1.0);
-            let r = (1.0 - z * z).sqrt();
-            let dir = [r * t.cos(), r * t.sin(), z];
-            std::array::from_fn(|c| centre[c] + (radius + off) * dir[c])
-        };
-        for trial in 0..3000 {
-            let centre = [lcg(&mut seed), lcg(&mut seed), lcg(&mut seed)];
-            let radius = 0.1 + lcg(&mut seed);
-            let points: Vec<[f64; 3]> = (0..4)
-                .map(|_| on_sphere(&mut seed, centre, radius, 0.0))
-                .collect();
-            let off = match trial % 5 {
-                0 => 0.0,
-                1 => 1e-16 * (lcg(&mut seed) - 0.5),
-                2 => 1e-12 * (lcg(&mut seed) - 0.5),
-                3 => 1e-9 * (lcg(&mut seed) - 0.5),
-                _ => lcg(&mut seed) - 0.5,
+    fn the_laplace_filters_agree_with_the_exact_sign_near_cospherical_points() {
+        // K + 1 points on a sphere and one more on it, near it (1e-16 to 1e-9 off) or anywhere: the
+        // filtered in-sphere test (Laplace expansion for K = 3 and 4) must give the exact sign or
+        // decline.
+        fn trials<const K: usize, const N: usize>(seed: &mut u64) -> (usize, usize) {
+            let (mut declined, mut decided) = (0, 0);
+            let on_sphere = |seed: &mut u64, centre: &[f64; K], radius: f64| -> [f64; K] {
+                let dir: [f64; K] = std::array::from_fn(|_| lcg(seed) - 0.5);
+                let norm = dir.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-3);
+                std::array::from_fn(|c| centre[c] + radius * dir[c] / norm)
             };
-            let q = on_sphere(&mut seed, centre, radius, off);
-            let refs: Vec<&[f64]> = points.iter().map(|p| p.as_slice()).collect();
-            let exact = exact::lifted_sign(&refs, &q);
-            let mut m = [[0.0f64; 4]; 4];
-            for (i, y) in points.iter().enumerate() {
-                let v: [f64; 3] = std::array::from_fn(|c| y[c] - q[c]);
-                m[i] = [v[0], v[1], v[2], v[0] * v[0] + v[1] * v[1] + v[2] * v[2]];
-            }
-            match lifted_sign_3d(&m) {
-                Some(sign) => {
-                    assert_eq!(sign, exact, "trial {trial}");
-                    decided += 1;
+            for trial in 0..3000 {
+                let centre: [f64; K] = std::array::from_fn(|_| lcg(seed));
+                let radius = 0.1 + lcg(seed);
+                let points: Vec<[f64; K]> =
+                    (0..N).map(|_| on_sphere(seed, &centre, radius)).collect();
+                let off = match trial % 5 {
+                    0 => 0.0,
+                    1 => 1e-16 * (lcg(seed) - 0.5),
+                    2 => 1e-12 * (lcg(seed) - 0.5),
+                    3 => 1e-9 * (lcg(seed) - 0.5),
+                    _ => lcg(seed) - 0.5,
+                };
+                let q = on_sphere(seed, &centre, radius + off);
+                let refs: Vec<&[f64]> = points.iter().map(|p| p.as_slice()).collect();
+                let exact = exact::lifted_sign(&refs, &q);
+                match lifted_filtered::<K, N>(&refs, &q) {
+                    Some(sign) => {
+                        assert_eq!(sign, exact, "K = {K}, trial {trial}");
+                        decided += 1;
+                    }
+                    None => declined += 1,
                 }
-                None => declined += 1,
+                assert_eq!(lifted(&refs, &q), exact, "K = {K}, trial {trial}");
             }
-            // The dispatching predicate agrees with exact arithmetic whatever the filter did.
-            assert_eq!(lifted(&refs, &q), exact, "trial {trial}");
+            (declined, decided)
         }
-        assert!(declined > 300, "co-spherical cases go to exact arithmetic");
-        assert!(decided > 1500, "clear cases are decided in f64");
+        let mut seed = 11u64;
+        for (declined, decided) in [trials::<3, 4>(&mut seed), trials::<4, 5>(&mut seed)] {
+            assert!(declined > 300, "co-spherical cases go to exact arithmetic");
+            assert!(decided > 1500, "clear cases are decided in f64");
+        }
+    }
+
+    #[test]
+    fn the_laplace_filters_agree_with_the_exact_sign_near_flat_simplices() {
+        // Orientation in 4-D and 5-D (Laplace expansion) of a simplex whose last vertex lies in the
+        // affine hull of the others, exactly (up to the rounding of its coordinates), 1e-17 off or
+        // anywhere: the filter gives the exact sign or declines.
+        fn trials<const K: usize>(seed: &mut u64) -> (usize, usize) {
+            let (mut declined, mut decided) = (0, 0);
+            for trial in 0..3000 {
+                let mut points: Vec<[f64; K]> =
+                    (0..K).map(|_| std::array::from_fn(|_| lcg(seed))).collect();
+                let weights: Vec<f64> = (0..K).map(|_| lcg(seed)).collect();
+                let total: f64 = weights.iter().sum();
+                let off = match trial % 3 {
+                    0 => 0.0,
+                    1 => 1e-17 * (lcg(seed) - 0.5),
+                    _ => 0.1 * (lcg(seed) - 0.5),
+                };
+                let last: [f64; K] = std::array::from_fn(|c| {
+                    points
+                        .iter()
+                        .zip(&weights)
+                        .map(|(p, w)| p[c] * w)
+                        .sum::<f64>()
+                        / total
+                        + off
+                });
+                points.push(last);
+                let refs: Vec<&[f64]> = points.iter().map(|p| p.as_slice()).collect();
+                let exact = exact::orientation_sign(&refs);
+                match orient_filtered::<K>(&refs) {
+                    Some(sign) => {
+                        assert_eq!(sign, exact, "K = {K}, trial {trial}");
+                        decided += 1;
+                    }
+                    None => declined += 1,
+                }
+            }
+            (declined, decided)
+        }
+        let mut seed = 5u64;
+        for (declined, decided) in [trials::<4>(&mut seed), trials::<5>(&mut seed)] {
+            assert!(declined > 300, "flat simplices go to exact arithmetic");
+            assert!(decided > 800, "clear cases are decided in f64");
+        }
     }
 
     #[test]
