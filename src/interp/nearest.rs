@@ -32,25 +32,18 @@ pub(crate) fn nearest_point_of_hull_k<const K: usize>(
 ) {
     let k = K;
     let n = vertices.len() / k;
-    // The vertices relative to `z`, subtracted once (every major iteration scans them all).
-    let mut shifted = Vec::with_capacity(n * k);
+    let p = |i: usize, c: usize| vertices[i * k + c] - z[c];
     let mut scale = 0.0f64;
     let mut first = 0;
     let mut best = f64::INFINITY;
-    for (i, row) in vertices.chunks_exact(k).enumerate() {
-        let mut v = [0.0f64; K];
-        for c in 0..k {
-            v[c] = row[c] - z[c];
-        }
-        shifted.extend_from_slice(&v);
-        let d: f64 = v.iter().map(|x| x * x).sum();
+    for i in 0..n {
+        let d: f64 = (0..k).map(|c| p(i, c) * p(i, c)).sum();
         scale = scale.max(d);
         if d < best {
             best = d;
             first = i;
         }
     }
-    let p = |i: usize, c: usize| shifted[i * k + c];
     let tolerance = 1e-14 * scale.max(f64::MIN_POSITIVE);
     let mut support = [0usize; MAX_SUPPORT];
     let mut lambda = [0.0f64; MAX_SUPPORT];
@@ -67,10 +60,11 @@ pub(crate) fn nearest_point_of_hull_k<const K: usize>(
             break;
         }
         let (mut j, mut lowest) = (usize::MAX, f64::INFINITY);
-        for (i, row) in shifted.chunks_exact(k).enumerate() {
+        for i in 0..n {
+            let row = &vertices[i * k..(i + 1) * k];
             let mut dot = 0.0;
             for c in 0..k {
-                dot += x[c] * row[c];
+                dot += x[c] * (row[c] - z[c]);
             }
             if dot < lowest {
                 lowest = dot;
