@@ -27,8 +27,10 @@ const UNIT_ROUNDOFF: f64 = f64::EPSILON * 0.5;
 /// `|det(A + D) - det(A)| <= prod(|a_i| + |d_i|) - prod |a_i|` in Euclidean row norms (Hadamard);
 /// max-norms times `sqrt(N)` bound those.
 ///
-/// Orders up to [`EXPANSION_MAX_ORDER`] are expanded by minors instead, where `input_rel` bounds the
-/// input error as a relative error of the permanent (see [`expansion_det_sign`]).
+/// Orders up to [`EXPANSION_MAX_ORDER`] are expanded by minors over column subsets instead, and orders
+/// 4 and 5 by straight-line Laplace expansions ([`laplace4_det_sign`], [`laplace5_det_sign`]); there
+/// `input_rel` bounds the input error as a relative error of the permanent (see
+/// [`expansion_det_sign`]) and `row_err` is not used.
 #[inline]
 fn filtered_det_sign<const N: usize>(
     m: &mut [[f64; N]; N],
