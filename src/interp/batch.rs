@@ -167,7 +167,15 @@ impl PoseSpace {
             let dim = self.dim();
             let mut u = [0.0; MAX_DIM];
             self.normalize_into(pose, &mut u[..dim]);
-            self.accumulate(&u[..dim], locator, &mut |s, w| row.push(s, w));
+            if let Some(complex) = self.complex() {
+                let (blend, _) = self.blend(complex, &u[..dim], locator);
+                if let Some(kept) = blend.plain_entries(complex, row.scratch()) {
+                    return &row.scratch()[..kept];
+                }
+                blend.emit(complex, &mut |s, w| row.push(s, w));
+            } else {
+                self.accumulate(&u[..dim], locator, &mut |s, w| row.push(s, w));
+            }
             if !is_partition(row.as_slice().iter().map(|p| p.1)) {
                 row.clear();
                 self.nearest_sample(&u[..dim], &mut |s, w| row.push(s, w));

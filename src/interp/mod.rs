@@ -8,6 +8,7 @@
 
 mod affine;
 mod batch;
+mod blend;
 mod cells;
 mod complex;
 mod coverage;

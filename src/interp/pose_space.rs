@@ -1,11 +1,12 @@
 //! [`PoseSpace`]: sample poses in, blendshape weights out.
 
 use super::affine::AffineFrame;
+use super::blend::Blend;
 use super::cells::symmetric_subdivision;
 use super::complex::{Complex, affine_maps};
 use super::delaunay::{NONE, TriangulationError, lexicographic_priority, triangulate};
 use super::error::{BuildError, QueryError};
-use super::locate::{Landing, Locator, MAX_DIM};
+use super::locate::{Locator, MAX_DIM};
 use super::options::{BuildOptions, Extrapolation};
 use super::weights::{Row, Weights};
 
@@ -344,9 +345,24 @@ impl PoseSpace {
     }
 
     /// Weights and location of a pose given in normalised coordinates (finite, `dim` values).
+    #[inline]
     pub fn evaluate_normalized(&self, u: &[f64], locator: &mut Locator) -> Evaluation {
         let mut row = Row::default();
-        let mut location = self.accumulate(u, locator, &mut |s, w| row.push(s, w));
+        let mut location = match &self.complex {
+            Some(complex) => {
+                let (blend, location) = self.blend(complex, u, locator);
+                let mut evaluation = Evaluation {
+                    weights: Weights::default(),
+                    location,
+                };
+                if evaluation.weights.finish_plain(&blend, complex) {
+                    return evaluation;
+                }
+                blend.emit(complex, &mut |s, w| row.push(s, w));
+                location
+            }
+            None => self.single(u, &mut |s, w| row.push(s, w)),
+        };
         if !is_partition(row.as_slice().iter().map(|p| p.1)) {
             row.clear();
             location = self.nearest_sample(u, &mut |s, w| row.push(s, w));
@@ -413,6 +429,21 @@ impl PoseSpace {
         let Some(complex) = &self.complex else {
             return self.single(u, emit);
         };
+        let (blend, location) = self.blend(complex, u, locator);
+        blend.emit(complex, emit);
+        location
+    }
+
+    /// Locates a normalised pose and says how its weights are made: the landing, faded or moved to
+    /// the radial exit as the extrapolation asks outside the hull. Inlined into its two callers, so
+    /// the blend is built where it is used instead of copied out.
+    #[inline(always)]
+    pub(super) fn blend(
+        &self,
+        complex: &Complex,
+        u: &[f64],
+        locator: &mut Locator,
+    ) -> (Blend, Location) {
         let k = complex.dim;
         // A query far outside is clamped to a box a million times the samples' size first (its
         // nearest hull point barely moves, and the arithmetic stays exact enough for the weights to
@@ -423,25 +454,26 @@ impl PoseSpace {
         let off_subspace = self.frame.project(u, &mut z[..k]).sqrt();
         let mut landing = complex.locate(&z[..k], locator);
         let in_subspace_distance = landing.outside.map_or(0.0, |(_, d)| d);
-        let distance = off_subspace.hypot(in_subspace_distance) + moved;
+        let distance = exact_hypot(off_subspace, in_subspace_distance) + moved;
         if distance <= POSE_TOLERANCE {
-            spread_landing(complex, &landing, 1.0, emit);
-            return Location::Inside {
+            let location = Location::Inside {
                 simplex: landing.simplex as usize,
             };
+            return (Blend::full(landing), location);
         }
         let location = Location::Outside {
             simplex: landing.simplex as usize,
             distance,
         };
-        match self.extrapolation {
-            Extrapolation::Clamp => spread_landing(complex, &landing, 1.0, emit),
+        let blend = match self.extrapolation {
+            Extrapolation::Clamp => Blend::full(landing),
             Extrapolation::Fade { radius } => {
                 let t = (distance / radius).min(1.0);
                 let fade = t * t * (3.0 - 2.0 * t);
-                spread_landing(complex, &landing, 1.0 - fade, emit);
-                if let Some(rest) = self.rest {
-                    emit(rest as u32, fade);
+                Blend {
+                    landing,
+                    scale: 1.0 - fade,
+                    rest: self.rest.map(|rest| (rest as u32, fade)),
                 }
             }
             Extrapolation::Radial => {
@@ -454,10 +486,10 @@ impl PoseSpace {
                         landing = exit;
                     }
                 }
-                spread_landing(complex, &landing, 1.0, emit);
+                Blend::full(landing)
             }
-        }
-        location
+        };
+        (blend, location)
     }
 
     /// The safety net when the located weights are not a partition of unity (a far query against a
@@ -619,21 +651,17 @@ impl PoseSpace {
     }
 }
 
-fn spread_landing(
-    complex: &Complex,
-    landing: &Landing,
-    scale: f64,
-    emit: &mut impl FnMut(u32, f64),
-) {
-    if scale <= 0.0 {
-        return;
-    }
-    let verts = complex.simplex(landing.simplex as usize);
-    for (j, &v) in verts.iter().enumerate() {
-        let b = landing.bary[j] * scale;
-        if b > 0.0 {
-            complex.spread(v, b, emit);
-        }
+/// `x.hypot(y)` for the non-negative distances of a query, without the library call when one is 0
+/// (`hypot(x, 0)` is exactly `x`, so the bits are the same): a pose inside the hull of a full-rank
+/// space is 0 and 0.
+#[inline]
+fn exact_hypot(x: f64, y: f64) -> f64 {
+    if y == 0.0 {
+        x
+    } else if x == 0.0 {
+        y
+    } else {
+        x.hypot(y)
     }
 }
 

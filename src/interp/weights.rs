@@ -1,5 +1,8 @@
 //! Blendshape weights of one pose, and of a batch of poses.
 
+use super::blend::Blend;
+use super::complex::Complex;
+
 /// Entries a [`Weights`] holds without a heap allocation: every vertex of one simplex at the largest
 /// dimension, the common case (a dragged pose is evaluated every frame).
 const INLINE: usize = 9;
@@ -48,6 +51,20 @@ impl Weights {
             weights.heap = finished.to_vec();
         }
         weights
+    }
+
+    /// Sets these (empty) weights to those of a blend that is one simplex of real samples at full
+    /// weight, finished without a row ([`Blend::plain_entries`]); false, changing nothing, for any
+    /// other blend. In place: the caller's result is written once, not moved.
+    #[inline]
+    pub(super) fn finish_plain(&mut self, blend: &Blend, complex: &Complex) -> bool {
+        match blend.plain_entries(complex, &mut self.inline) {
+            Some(len) => {
+                self.len = len;
+                true
+            }
+            None => false,
+        }
     }
 
     /// The non-zero `(sample, weight)` pairs, sorted by sample.
@@ -131,6 +148,14 @@ impl Row {
             self.spill.push((sample as usize, weight));
         }
         self.len += 1;
+    }
+
+    /// The row's inline room as a buffer for entries finished elsewhere ([`Blend::plain_entries`]),
+    /// overwriting any contributions.
+    #[inline]
+    pub fn scratch(&mut self) -> &mut [(usize, f64)] {
+        self.len = 0;
+        &mut self.inline
     }
 
     /// The contributions so far.

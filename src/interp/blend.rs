@@ -1,0 +1,254 @@
+//! What a located pose's weights are made of, and the short way to finish them in the common case.
+//!
+//! A query lands in a simplex (inside the hull, or on it when clamped) and its barycentric coordinates
+//! are spread over the simplex's vertices, possibly scaled and with the rest of the weight on the rest
+//! pose ([`Blend`]). In general the contributions go through a [`Row`](super::weights::Row): a
+//! virtual vertex (a co-spherical cell's centroid) shares its weight with the cell's samples, so a
+//! sample may repeat and the row is sorted and merged. A pose inside a simplex of real samples at full
+//! weight, nearly every query of a drag or a batch, needs none of that: [`Blend::plain_entries`]
+//! sorts its at most nine vertices with a branch-free network and finishes them with the same
+//! arithmetic, so the bits are those of the row.
+
+use super::complex::Complex;
+use super::locate::{Landing, MAX_DIM};
+use super::pose_space::is_partition;
+
+/// A located pose's weights before they are finished: `scale` times the landing's barycentric
+/// coordinates on its simplex's vertices, and `rest`'s share on the rest pose.
+pub(super) struct Blend {
+    /// Where the pose landed (the simplex and its barycentric coordinates).
+    pub landing: Landing,
+    /// The factor on the landing's coordinates (1, or `1 - fade` fading to the rest pose).
+    pub scale: f64,
+    /// The rest pose and its weight, when the pose fades to it.
+    pub rest: Option<(u32, f64)>,
+}
+
+impl Blend {
+    /// A blend that is the landing alone at full weight.
+    pub fn full(landing: Landing) -> Self {
+        Self {
+            landing,
+            scale: 1.0,
+            rest: None,
+        }
+    }
+
+    /// Reports the `(sample, weight)` contributions, unsorted and possibly repeating a sample.
+    pub fn emit(&self, complex: &Complex, emit: &mut impl FnMut(u32, f64)) {
+        if self.scale > 0.0 {
+            let verts = complex.simplex(self.landing.simplex as usize);
+            for (j, &v) in verts.iter().enumerate() {
+                let b = self.landing.bary[j] * self.scale;
+                if b > 0.0 {
+                    complex.spread(v, b, emit);
+                }
+            }
+        }
+        if let Some((rest, weight)) = self.rest {
+            emit(rest, weight);
+        }
+    }
+
+    /// The finished weights, sorted by sample, written to the front of `out` (at least `k + 1`
+    /// long), when the blend is one simplex of real samples at full weight whose coordinates are a
+    /// partition of unity; their count. `None` for anything else, which takes the general row.
+    ///
+    /// The same bits as [`Row::finish`](super::weights::Row::finish) of [`Self::emit`]'s row: the
+    /// samples are distinct, so sorting by `(sample, slot)` is the row's stable sort, nothing merges,
+    /// the positive coordinates are kept and summed in sample order, and divided by their sum unless
+    /// it is exactly 1.
+    #[inline]
+    pub fn plain_entries(&self, complex: &Complex, out: &mut [(usize, f64)]) -> Option<usize> {
+        if self.scale != 1.0 || self.rest.is_some() {
+            return None;
+        }
+        let verts = complex.simplex(self.landing.simplex as usize);
+        let w = verts.len();
+        let bary = self.landing.bary.get(..w)?;
+        if w > out.len() || verts.iter().any(|&v| v as usize >= complex.n_samples) {
+            return None;
+        }
+        // The row's own check, over the same values in the same order.
+        if !is_partition(bary.iter().copied().filter(|&b| b > 0.0)) {
+            return None;
+        }
+        let sorted = sorted_slots(verts);
+        let keys = sorted.get(..w)?;
+        let mut kept = 0;
+        for &key in keys.iter() {
+            let slot = (key & 15) as usize;
+            let b = bary[slot];
+            if b > 0.0 {
+                out[kept] = ((key >> 4) as usize, b);
+                kept += 1;
+            }
+        }
+        let entries = &mut out[..kept];
+        let total: f64 = entries.iter().map(|e| e.1).sum();
+        // Dividing by exactly 1 changes no bit: skipped (as the row does).
+        if total > 0.0 && total != 1.0 {
+            entries.iter_mut().for_each(|e| e.1 /= total);
+        }
+        Some(kept)
+    }
+}
+
+/// The keys `(vertex << 4) | slot` of a simplex's (at most nine) vertices, sorted; unused keys at the
+/// end are `u64::MAX`. A const-generic network per vertex count, so the keys stay in registers.
+#[inline]
+fn sorted_slots(verts: &[u32]) -> [u64; MAX_DIM + 1] {
+    match verts.len() {
+        0 | 1 => sorted_slots_n::<1>(verts),
+        2 => sorted_slots_n::<2>(verts),
+        3 => sorted_slots_n::<3>(verts),
+        4 => sorted_slots_n::<4>(verts),
+        5 => sorted_slots_n::<5>(verts),
+        6 => sorted_slots_n::<6>(verts),
+        7 => sorted_slots_n::<7>(verts),
+        8 => sorted_slots_n::<8>(verts),
+        _ => sorted_slots_n::<9>(verts),
+    }
+}
+
+#[inline]
+fn sorted_slots_n<const N: usize>(verts: &[u32]) -> [u64; MAX_DIM + 1] {
+    let mut keys = [u64::MAX; N];
+    for (slot, (key, &v)) in keys.iter_mut().zip(verts).enumerate() {
+        *key = (u64::from(v) << 4) | slot as u64;
+    }
+    odd_even_sort(&mut keys);
+    let mut out = [u64::MAX; MAX_DIM + 1];
+    out[..N].copy_from_slice(&keys);
+    out
+}
+
+/// Sorts a handful of keys with odd-even transposition: `N` rounds of compare-exchanges of
+/// neighbours, each a minimum and a maximum, so no branch depends on the keys (an insertion sort of a
+/// simplex's vertices mispredicts about once per vertex).
+#[inline(always)]
+fn odd_even_sort<const N: usize>(keys: &mut [u64; N]) {
+    for round in 0..N {
+        let mut i = round & 1;
+        while i + 1 < N {
+            let (a, b) = (keys[i], keys[i + 1]);
+            keys[i] = a.min(b);
+            keys[i + 1] = a.max(b);
+            i += 2;
+        }
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::sorted_slots;
+    use crate::interp::random::SplitMix64;
+    use crate::interp::weights::{Row, Weights};
+    use crate::interp::{BuildOptions, Extrapolation, Locator, PoseSpace};
+
+    /// Evaluates `u` both ways: the plain path (if it takes the blend) and the general row. Returns
+    /// whether the plain path took it; asserts the two agree bit for bit where it did.
+    fn plain_matches_row(space: &PoseSpace, u: &[f64], locator: &mut Locator) -> bool {
+        let complex = space.complex().unwrap();
+        let (blend, _) = space.blend(complex, u, locator);
+        let mut row = Row::default();
+        blend.emit(complex, &mut |s, w| row.push(s, w));
+        let from_row = Weights::from_row(&mut row);
+        let mut plain = Weights::default();
+        if !plain.finish_plain(&blend, complex) {
+            assert!(plain.is_empty(), "a refused blend leaves the weights empty");
+            return false;
+        }
+        let bits = |w: &Weights| -> Vec<(usize, u64)> {
+            w.entries().iter().map(|&(s, x)| (s, x.to_bits())).collect()
+        };
+        assert_eq!(bits(&plain), bits(&from_row), "at {u:?}");
+        true
+    }
+
+    #[test]
+    fn the_plain_path_gives_the_rows_bits_inside_and_clamped_and_refuses_the_rest() {
+        let mut rng = SplitMix64::new(11);
+        for d in 2..=6 {
+            let points: Vec<Vec<f64>> = (0..12 * d)
+                .map(|_| (0..d).map(|_| rng.uniform()).collect())
+                .collect();
+            for extrapolation in [Extrapolation::Clamp, Extrapolation::Fade { radius: 0.5 }] {
+                let options = BuildOptions {
+                    ranges: Some(vec![(0.0, 1.0); d]),
+                    extrapolation,
+                    rest: Some(0),
+                };
+                let space = PoseSpace::build(&points, &options).unwrap();
+                let mut locator = Locator::default();
+                let (mut inside, mut outside_plain, mut refused) = (0, 0, 0);
+                for i in 0..400 {
+                    // Half near the middle (inside), half over a box wider than the samples'.
+                    let (low, width) = if i % 2 == 0 { (0.35, 0.3) } else { (-0.3, 1.6) };
+                    let u: Vec<f64> = (0..d).map(|_| low + width * rng.uniform()).collect();
+                    let took = plain_matches_row(&space, &u, &mut locator);
+                    let is_inside = matches!(
+                        space.locate_normalized(&u, &mut Locator::default()),
+                        crate::interp::Location::Inside { .. }
+                    );
+                    match (took, is_inside) {
+                        (true, true) => inside += 1,
+                        (true, false) => outside_plain += 1,
+                        (false, true) => {
+                            panic!("an inside pose of random samples refused at {u:?}")
+                        }
+                        (false, false) => refused += 1,
+                    }
+                }
+                assert!(inside > 20, "d = {d}: {inside} inside");
+                match extrapolation {
+                    // Clamped to the hull: one simplex at full weight, the plain path's.
+                    Extrapolation::Clamp => assert!(refused == 0 && outside_plain > 20),
+                    // Faded to the rest pose: the row's.
+                    _ => assert!(outside_plain == 0 && refused > 20),
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_cospherical_cell_takes_the_general_row() {
+        // A 4 x 4 lattice: every square is co-spherical and split around a virtual centroid, whose
+        // weight the row shares among the square's corners.
+        let points: Vec<Vec<f64>> = (0..16)
+            .map(|i| vec![(i % 4) as f64, (i / 4) as f64])
+            .collect();
+        let space = PoseSpace::build(&points, &BuildOptions::default()).unwrap();
+        assert!(space.num_virtual_vertices() > 0);
+        let mut rng = SplitMix64::new(3);
+        let mut locator = Locator::default();
+        let mut refused = 0;
+        for _ in 0..200 {
+            let u = [rng.uniform(), rng.uniform()];
+            if !plain_matches_row(&space, &u, &mut locator) {
+                refused += 1;
+            }
+        }
+        assert!(refused > 100, "{refused} of 200 refused");
+    }
+
+    #[test]
+    fn odd_even_transposition_sorts_every_short_permutation_like_the_standard_sort() {
+        let mut rng = SplitMix64::new(7);
+        for n in 0..=9 {
+            for _ in 0..500 {
+                let verts: Vec<u32> = (0..n).map(|_| (rng.next_u64() % 40) as u32).collect();
+                let mut expected: Vec<u64> = verts
+                    .iter()
+                    .enumerate()
+                    .map(|(slot, &v)| (u64::from(v) << 4) | slot as u64)
+                    .collect();
+                expected.sort_unstable();
+                let sorted = sorted_slots(&verts);
+                assert_eq!(sorted[..n], expected[..], "n = {n}");
+                assert!(sorted[n.max(1)..].iter().all(|&k| k == u64::MAX), "n = {n}");
+            }
+        }
+    }
+}
