@@ -143,6 +143,12 @@ impl AffineFrame {
     /// distance from `u` to the subspace.
     pub fn project(&self, u: &[f64], z: &mut [f64]) -> f64 {
         match &self.projection {
+            // Every axis kept (the axes are increasing, so all of them is the identity: a full-rank
+            // space, the common case): a copy, and no distance.
+            Projection::Axes(axes) if axes.len() == self.dim => {
+                z[..self.dim].copy_from_slice(&u[..self.dim]);
+                0.0
+            }
             Projection::Axes(axes) => {
                 let mut off = 0.0;
                 let mut next = 0;

@@ -234,6 +234,12 @@ impl Complex {
         let mut previous = NONE;
         for _ in 0..max_steps {
             let bary = self.barycentric_k::<K>(s, z);
+            // Inside (the usual last step, and a drag's only one): no neighbour need be looked at.
+            if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
+                let mut bary = bary;
+                clamp_normalize(&mut bary[..=K]);
+                return Walk::Inside(s as u32, bary);
+            }
             let mut low = (0usize, f64::INFINITY);
             for (i, &b) in bary[..=K].iter().enumerate() {
                 // Never step straight back: on degenerate input that could ping-pong forever.
@@ -244,12 +250,9 @@ impl Complex {
                     }
                 }
             }
+            // Every coordinate but the one back towards the last simplex is inside: stuck on
+            // degenerate input, so scan.
             if low.1 >= -INSIDE_TOLERANCE {
-                if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
-                    let mut bary = bary;
-                    clamp_normalize(&mut bary[..=K]);
-                    return Walk::Inside(s as u32, bary);
-                }
                 break;
             }
             let n = self.neighbor(s, low.0);
