@@ -174,7 +174,7 @@ impl PoseSpace {
                 }
                 blend.emit(complex, &mut |s, w| row.push(s, w));
             } else {
-                self.accumulate(&u[..dim], locator, &mut |s, w| row.push(s, w));
+                self.single(&u[..dim], &mut |s, w| row.push(s, w));
             }
             if !is_partition(row.as_slice().iter().map(|p| p.1)) {
                 row.clear();

@@ -12,6 +12,7 @@
 use super::complex::Complex;
 use super::locate::{Landing, MAX_DIM};
 use super::pose_space::is_partition;
+use super::weights::rescale_to_one;
 
 /// A located pose's weights before they are finished: `scale` times the landing's barycentric
 /// coordinates on its simplex's vertices, and `rest`'s share on the rest pose.
@@ -84,12 +85,7 @@ impl Blend {
                 kept += 1;
             }
         }
-        let entries = &mut out[..kept];
-        let total: f64 = entries.iter().map(|e| e.1).sum();
-        // Dividing by exactly 1 changes no bit: skipped (as the row does).
-        if total > 0.0 && total != 1.0 {
-            entries.iter_mut().for_each(|e| e.1 /= total);
-        }
+        rescale_to_one(&mut out[..kept]);
         Some(kept)
     }
 }

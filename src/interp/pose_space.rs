@@ -418,22 +418,6 @@ impl PoseSpace {
         self.frame.project(u, z);
     }
 
-    /// Evaluates a normalised pose and reports `(sample, weight)` contributions (possibly repeating a
-    /// sample) to `emit`.
-    pub(super) fn accumulate(
-        &self,
-        u: &[f64],
-        locator: &mut Locator,
-        emit: &mut impl FnMut(u32, f64),
-    ) -> Location {
-        let Some(complex) = &self.complex else {
-            return self.single(u, emit);
-        };
-        let (blend, location) = self.blend(complex, u, locator);
-        blend.emit(complex, emit);
-        location
-    }
-
     /// Locates a normalised pose and says how its weights are made: the landing, faded or moved to
     /// the radial exit as the extrapolation asks outside the hull. Inlined into its two callers, so
     /// the blend is built where it is used instead of copied out.
@@ -533,7 +517,9 @@ impl PoseSpace {
         }
     }
 
-    fn single(&self, u: &[f64], emit: &mut impl FnMut(u32, f64)) -> Location {
+    /// The weights of a pose space of one sample (no complex): all on it, faded to the rest pose in
+    /// [`Extrapolation::Fade`] by the pose's distance from it.
+    pub(super) fn single(&self, u: &[f64], emit: &mut impl FnMut(u32, f64)) -> Location {
         let mut pulled = [0.0; MAX_DIM];
         let (u, moved) = self.far.pull(u, &mut pulled);
         let distance = moved

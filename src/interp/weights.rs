@@ -198,13 +198,19 @@ impl Row {
                 kept += 1;
             }
         }
-        let entries = &mut pairs[..kept];
-        let total: f64 = entries.iter().map(|e| e.1).sum();
-        // Dividing by exactly 1 changes no bit: skipped.
-        if total > 0.0 && total != 1.0 {
-            entries.iter_mut().for_each(|e| e.1 /= total);
-        }
+        rescale_to_one(&mut pairs[..kept]);
         &pairs[..kept]
+    }
+}
+
+/// Divides finished entries by their sum (taken in their order), the last step of every row's
+/// weights: [`Row::finish`] and the plain path ([`Blend::plain_entries`]) share it, so that both
+/// give the same bits. Dividing by exactly 1 changes no bit: skipped.
+#[inline]
+pub(super) fn rescale_to_one(entries: &mut [(usize, f64)]) {
+    let total: f64 = entries.iter().map(|e| e.1).sum();
+    if total > 0.0 && total != 1.0 {
+        entries.iter_mut().for_each(|e| e.1 /= total);
     }
 }
 
