@@ -1,6 +1,8 @@
 //! Benchmarks of what the pose-space view computes per change of pose: a 128×128 slice (classified
 //! through the `Locator`'s walk) and the hull's section, for the demo region and a random 6-D set of
-//! 200 samples; the RBF baselines' build and a 100-point weight curve.
+//! 200 samples; the RBF baselines' build and a 100-point weight curve; and what the coverage panel
+//! measures after each edit (coverage, Sculpt next, the hull-widening suggestion), for the demo
+//! region and the same 6-D set.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 #[allow(dead_code)] // shared with the interp bench, which uses more of it
@@ -9,7 +11,8 @@ mod inputs;
 use criterion::{Criterion, criterion_group, criterion_main};
 use posespace::demo::DEMO_PROJECT_JSON;
 use posespace::interp::{
-    BuildOptions, Locator, PoseSpace, Rbf, RbfKernel, Slice, SliceSpec, hull_section,
+    BuildOptions, Locator, PoseSpace, Rbf, RbfKernel, Slice, SliceSpec, coverage, hull_section,
+    sculpt_next, suggest_next_pose,
 };
 use posespace::rig::{RegionSpace, parse_project};
 use std::hint::black_box;
@@ -94,5 +97,29 @@ fn curves(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, slice, curves);
+/// The coverage panel's steps, with its settings (20,000 coverage samples, 5-unit steps, every
+/// corrective of size 1).
+fn coverage_panel(c: &mut Criterion) {
+    let mut group = c.benchmark_group("coverage_panel");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+    for (name, space) in [("demo", demo()), ("d6_n200", random6())] {
+        let steps = vec![5.0; space.dim()];
+        let sizes = vec![1.0; space.num_samples()];
+        group.bench_function(format!("{name}_coverage"), |b| {
+            b.iter(|| coverage(black_box(&space), 20_000, 1))
+        });
+        group.bench_function(format!("{name}_sculpt_next"), |b| {
+            b.iter(|| sculpt_next(black_box(&space), &steps, &sizes))
+        });
+        group.bench_function(format!("{name}_suggest_next_pose"), |b| {
+            b.iter(|| suggest_next_pose(black_box(&space), &steps))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, slice, curves, coverage_panel);
 criterion_main!(benches);

@@ -54,43 +54,42 @@ pub fn suggest_fill_pose(
     sizes: &[f64],
 ) -> Option<FillSuggestion> {
     let d = space.dim();
-    let samples: Vec<&[f64]> = (0..space.num_samples())
-        .map(|i| space.normalized_sample(i))
-        .collect();
+    if points == 0 || d == 0 {
+        return None;
+    }
     let mut rng = SplitMix64::new(seed);
-    let box_points: Vec<Vec<f64>> = (0..points)
-        .map(|_| (0..d).map(|_| rng.uniform()).collect())
-        .collect();
+    let box_points: Vec<f64> = (0..points * d).map(|_| rng.uniform()).collect();
     let nearest: Vec<f64> = box_points
-        .iter()
+        .chunks_exact(d)
         .map(|x| {
-            samples
-                .iter()
-                .map(|s| squared_distance(x, s))
+            (0..space.num_samples())
+                .map(|i| squared_distance(x, space.normalized_sample(i)))
                 .fold(f64::INFINITY, f64::min)
         })
         .collect();
-    if nearest.is_empty() {
-        return None;
-    }
     let importance = importance(space, &box_points, sizes);
     let before = nearest.iter().sum::<f64>() / nearest.len() as f64;
+    let gains = Gains {
+        box_points: &box_points,
+        nearest: &nearest,
+        importance: &importance,
+    };
     let corners = (0..1usize << d.min(8)).map(|m| (0..d).map(|c| ((m >> c) & 1) as f64).collect());
-    let candidates = box_points.iter().cloned().chain(corners);
-    let mut best: Option<(f64, Vec<f64>)> = None;
-    for candidate in candidates {
-        let c = snap(space, &candidate, steps);
-        let gain: f64 = box_points
-            .iter()
-            .zip(&nearest)
-            .zip(&importance)
-            .map(|((x, &n), &i)| i * (n - squared_distance(x, &c)).max(0.0))
-            .sum();
-        if gain > best.as_ref().map_or(0.0, |b| b.0) {
-            best = Some((gain, c));
+    let candidates: Vec<Vec<f64>> = box_points
+        .chunks_exact(d)
+        .map(<[f64]>::to_vec)
+        .chain(corners)
+        .map(|candidate| snap(space, &candidate, steps))
+        .collect();
+    let mut best: Option<(f64, &[f64])> = None;
+    for block in candidates.chunks(LANES) {
+        for (gain, c) in gains.of(block).into_iter().zip(block) {
+            if gain > best.map_or(0.0, |b| b.0) {
+                best = Some((gain, c));
+            }
         }
     }
-    let (gain, normalized) = best?;
+    let (gain, normalized) = best.map(|(g, c)| (g, c.to_vec()))?;
     let after = (before - gain / nearest.len() as f64).max(0.0);
     Some(FillSuggestion {
         pose: space.denormalize(&normalized),
@@ -100,21 +99,66 @@ pub fn suggest_fill_pose(
     })
 }
 
+/// Candidates whose gains are summed side by side (see [`Gains`]).
+const LANES: usize = 8;
+
+/// The gain of a candidate `c`: `sum over x of importance(x) * max(0, nearest(x) - |x - c|²)` over
+/// the box points in their order. [`LANES`] candidates are summed side by side in one pass over the
+/// points, each in its own accumulator, so that the sums (a chain of dependent additions per
+/// candidate) overlap and vectorise across candidates while each keeps the plain loop's order and
+/// bits: only its terms' order matters, and a zero term adds nothing.
+struct Gains<'a> {
+    /// The box points one after another (`nearest.len()` of them, of equal dimension).
+    box_points: &'a [f64],
+    nearest: &'a [f64],
+    importance: &'a [f64],
+}
+
+impl Gains<'_> {
+    /// The gains of up to [`LANES`] candidates, in their order.
+    fn of(&self, candidates: &[Vec<f64>]) -> Vec<f64> {
+        let d = self.box_points.len() / self.nearest.len().max(1);
+        // Coordinate `k` of every lane's candidate; lanes past the last candidate repeat it.
+        let mut by_axis = vec![[0.0; LANES]; d];
+        for (k, lanes) in by_axis.iter_mut().enumerate() {
+            for (b, lane) in lanes.iter_mut().enumerate() {
+                let c = candidates.get(b).or(candidates.last());
+                *lane = c.and_then(|c| c.get(k)).copied().unwrap_or(0.0);
+            }
+        }
+        let mut gains = [0.0; LANES];
+        let points = self.box_points.chunks_exact(d.max(1));
+        for ((x, &n), &i) in points.zip(self.nearest).zip(self.importance) {
+            let mut dist = [0.0; LANES];
+            for (&xk, ck) in x.iter().zip(&by_axis) {
+                for (dist, &c) in dist.iter_mut().zip(ck) {
+                    *dist += (xk - c) * (xk - c);
+                }
+            }
+            for (gain, &dist) in gains.iter_mut().zip(&dist) {
+                *gain += if dist < n { i * (n - dist) } else { 0.0 };
+            }
+        }
+        gains[..candidates.len().min(LANES)].to_vec()
+    }
+}
+
 /// How much each box point matters: with `sizes` (one per sample: how large its corrective is), the
 /// interpolated size there plus a tenth of the largest (so that empty regions still count); without,
-/// 1 everywhere.
-fn importance(space: &PoseSpace, points: &[Vec<f64>], sizes: &[f64]) -> Vec<f64> {
+/// 1 everywhere. `points` holds the box points one after another, `space.dim()` coordinates each.
+fn importance(space: &PoseSpace, points: &[f64], sizes: &[f64]) -> Vec<f64> {
+    let d = space.dim().max(1);
     let largest = sizes
         .iter()
         .copied()
         .filter(|s| s.is_finite())
         .fold(0.0, f64::max);
     if sizes.len() != space.num_samples() || largest <= 0.0 {
-        return vec![1.0; points.len()];
+        return vec![1.0; points.len() / d];
     }
     let mut locator = super::Locator::default();
     points
-        .iter()
+        .chunks_exact(d)
         .map(|x| {
             let w = space.evaluate_normalized(x, &mut locator).weights;
             let size: f64 = w
@@ -218,6 +262,92 @@ mod tests {
             // The estimate on the same points is exact: rebuilding and asking again starts there.
             let again = suggest_fill_pose(&space(&samples), &[], 2048, 11, &[]).unwrap();
             assert!((again.rms_distance_before - last).abs() < 1e-12);
+        }
+    }
+
+    /// The search as first written: every candidate against every box point, in plain loops.
+    fn plain_fill_pose(
+        space: &PoseSpace,
+        steps: &[f64],
+        points: usize,
+        seed: u64,
+        sizes: &[f64],
+    ) -> Option<FillSuggestion> {
+        let d = space.dim();
+        let mut rng = SplitMix64::new(seed);
+        let box_points: Vec<Vec<f64>> = (0..points)
+            .map(|_| (0..d).map(|_| rng.uniform()).collect())
+            .collect();
+        let nearest: Vec<f64> = box_points
+            .iter()
+            .map(|x| {
+                (0..space.num_samples())
+                    .map(|i| squared_distance(x, space.normalized_sample(i)))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
+        if nearest.is_empty() {
+            return None;
+        }
+        let importance = importance(space, &box_points.concat(), sizes);
+        let before = nearest.iter().sum::<f64>() / nearest.len() as f64;
+        let corners =
+            (0..1usize << d.min(8)).map(|m| (0..d).map(|c| ((m >> c) & 1) as f64).collect());
+        let mut best: Option<(f64, Vec<f64>)> = None;
+        for candidate in box_points.iter().cloned().chain(corners) {
+            let c = snap(space, &candidate, steps);
+            let gain: f64 = box_points
+                .iter()
+                .zip(&nearest)
+                .zip(&importance)
+                .map(|((x, &n), &i)| i * (n - squared_distance(x, &c)).max(0.0))
+                .sum();
+            if gain > best.as_ref().map_or(0.0, |b| b.0) {
+                best = Some((gain, c));
+            }
+        }
+        let (gain, normalized) = best?;
+        let after = (before - gain / nearest.len() as f64).max(0.0);
+        Some(FillSuggestion {
+            pose: space.denormalize(&normalized),
+            normalized,
+            rms_distance_before: before.sqrt(),
+            rms_distance_after: after.sqrt(),
+        })
+    }
+
+    #[test]
+    fn the_search_has_the_bits_of_the_plain_loops() {
+        let mut rng = SplitMix64::new(5);
+        for d in 1..=6 {
+            for n in [1, 2, d + 1, 3 * d + 4] {
+                let samples: Vec<Vec<f64>> = (0..n)
+                    .map(|_| (0..d).map(|_| 100.0 * rng.uniform()).collect())
+                    .collect();
+                let options = BuildOptions {
+                    ranges: Some(vec![(0.0, 100.0); d]),
+                    ..BuildOptions::default()
+                };
+                let Ok(space) = PoseSpace::build(&samples, &options) else {
+                    continue;
+                };
+                let sizes: Vec<f64> = (0..space.num_samples()).map(|i| i as f64).collect();
+                for (steps, sizes) in [(vec![], vec![]), (vec![5.0; d], sizes)] {
+                    let seed = rng.next_u64();
+                    let fast = suggest_fill_pose(&space, &steps, 300, seed, &sizes);
+                    let plain = plain_fill_pose(&space, &steps, 300, seed, &sizes);
+                    let bits = |f: &Option<FillSuggestion>| {
+                        f.as_ref().map(|f| {
+                            let mut all = f.normalized.clone();
+                            all.extend(&f.pose);
+                            all.extend([f.rms_distance_before, f.rms_distance_after]);
+                            all.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+                        })
+                    };
+                    assert_eq!(bits(&fast), bits(&plain), "d = {d}, n = {n}");
+                    assert!(fast.is_some(), "d = {d}, n = {n}: some pose gains");
+                }
+            }
         }
     }
 
