@@ -139,9 +139,10 @@ impl EditorApp {
         self.views.note(text);
     }
 
-    /// Whether background work (opening, importing, rebuilding, a file dialog) is in flight.
+    /// Whether background work (opening, importing, rebuilding, a file dialog, measuring coverage) is
+    /// in flight.
     pub fn is_busy(&self) -> bool {
-        !self.jobs.running.is_empty()
+        !self.jobs.running.is_empty() || self.derived.is_measuring()
     }
 
     /// The recently used files.
@@ -523,9 +524,6 @@ impl EditorApp {
                 JobDone::Rebuilt(revision, result) => {
                     self.derived.rebuilt(&self.doc, revision, result)
                 }
-                JobDone::Coverage(revision, region, report) => {
-                    self.derived.coverage_measured(revision, region, report)
-                }
                 JobDone::Dialog(_, NativeAnswer::Cancelled) => {}
                 JobDone::Dialog(purpose, NativeAnswer::Chosen(path)) => {
                     commands.push(Command::FileChosen(purpose, path))
@@ -734,7 +732,6 @@ impl EditorApp {
             super::coverage_panel::measure,
             self.doc.asset(),
             region_poses,
-            &mut self.jobs,
             &ctx,
         );
         egui::Panel::right("pose space")

@@ -27,15 +27,28 @@ fn values_text(names: &[String], values: &[f64]) -> String {
 }
 
 /// Measures a region's coverage (run on a thread); `sizes` says how large each sample's corrective
-/// is (see [`crate::interp::sculpt_next`]).
-pub fn measure(space: &crate::interp::PoseSpace, sizes: &[f64]) -> CoverageReport {
+/// is (see [`crate::interp::sculpt_next`]). Stops between its steps with `None` once `superseded`
+/// says a newer measurement is wanted.
+pub fn measure(
+    space: &crate::interp::PoseSpace,
+    sizes: &[f64],
+    superseded: &dyn Fn() -> bool,
+) -> Option<CoverageReport> {
     let steps = vec![STEP; space.dim()];
-    CoverageReport {
-        coverage: crate::interp::coverage(space, SAMPLES, 1),
-        sculpt_next: crate::interp::sculpt_next(space, &steps, sizes),
+    let coverage = crate::interp::coverage(space, SAMPLES, 1);
+    if superseded() {
+        return None;
+    }
+    let sculpt_next = crate::interp::sculpt_next(space, &steps, sizes);
+    if superseded() {
+        return None;
+    }
+    Some(CoverageReport {
+        coverage,
+        sculpt_next,
         suggestion: crate::interp::suggest_next_pose(space, &steps),
         slivers: crate::interp::slivers(space, SLIVER_QUALITY),
-    }
+    })
 }
 
 /// The panel for the selected region.

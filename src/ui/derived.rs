@@ -1,9 +1,11 @@
 //! What the editor computes from the document: the pose driver (pose spaces), each region's
 //! evaluation, the scene pose and the coverage. Recomputed when the document's revision or the DOF
-//! values change, never by comparing or serialising the project.
+//! values change, never by comparing or serialising the project. The coverage is measured on a
+//! worker thread of its own that runs only the newest request.
 
 use super::document::Document;
 use super::jobs::{CoverageReport, JobDone, Jobs};
+use super::worker::Worker;
 use crate::interp::Evaluation;
 use crate::mesh::ScenePose;
 use crate::rig::PoseDriver;
@@ -28,9 +30,18 @@ pub struct Derived {
     evaluated: Option<(u64, Vec<Vec<f64>>)>,
     /// Time of the last interpolation (all regions), milliseconds.
     pub eval_ms: f64,
-    coverage: Option<(u64, usize, Box<CoverageReport>)>,
+    coverage: Option<Measured>,
     coverage_requested: Option<(u64, usize)>,
+    coverage_worker: Worker<Measured>,
 }
+
+/// A coverage report with the driver revision and the region it was measured for.
+type Measured = (u64, usize, Box<CoverageReport>);
+
+/// How a region's coverage is measured: the pose space, each sample's corrective size, and whether
+/// the measurement is no longer wanted (then it may stop with `None`).
+pub type MeasureFn =
+    fn(&crate::interp::PoseSpace, &[f64], &dyn Fn() -> bool) -> Option<CoverageReport>;
 
 impl Default for Derived {
     fn default() -> Self {
@@ -45,6 +56,7 @@ impl Default for Derived {
             eval_ms: 0.0,
             coverage: None,
             coverage_requested: None,
+            coverage_worker: Worker::new("posespace coverage"),
         }
     }
 }
@@ -109,10 +121,21 @@ impl Derived {
         self.install(doc, revision, result);
     }
 
-    /// Takes a coverage measured on a thread.
-    pub fn coverage_measured(&mut self, revision: u64, region: usize, report: Box<CoverageReport>) {
-        self.coverage = Some((revision, region, report));
-        self.coverage_requested = None;
+    /// Whether a coverage measurement is on its way.
+    pub fn is_measuring(&self) -> bool {
+        self.coverage_requested.is_some()
+    }
+
+    /// Takes a coverage measured on the worker: kept if it is of the current pose spaces, and ends
+    /// the wait if it is the one asked for last.
+    fn coverage_measured(&mut self, measured: Measured) {
+        let key = (measured.0, measured.1);
+        if self.coverage_requested == Some(key) {
+            self.coverage_requested = None;
+        }
+        if key.0 == self.driver_revision {
+            self.coverage = Some(measured);
+        }
     }
 
     /// Rebuilds the pose spaces: at once for small projects, else on a thread.
@@ -179,16 +202,19 @@ impl Derived {
         self.evaluated = Some((self.driver_revision, doc.values.clone()));
     }
 
-    /// Measures the selected region's coverage on a thread when the pose spaces changed.
+    /// Takes in a finished coverage, then measures the selected region's on the worker if the pose
+    /// spaces changed (a measurement still running for older ones is superseded).
     pub fn request_coverage(
         &mut self,
         region: usize,
-        measure: fn(&crate::interp::PoseSpace, &[f64]) -> CoverageReport,
+        measure: MeasureFn,
         asset: &crate::mesh::MeshAsset,
         region_poses: &[crate::rig::Pose],
-        jobs: &mut Jobs,
         ctx: &egui::Context,
     ) {
+        for measured in self.coverage_worker.poll() {
+            self.coverage_measured(measured);
+        }
         let key = (self.driver_revision, region);
         if self.coverage_report(region).is_some() || self.coverage_requested == Some(key) {
             return;
@@ -210,8 +236,13 @@ impl Derived {
             })
             .collect();
         self.coverage_requested = Some(key);
-        jobs.spawn("coverage", ctx, move || {
-            JobDone::Coverage(key.0, key.1, Box::new(measure(&space, &sizes)))
-        });
+        let job = move |progress: &mut crate::ui::worker::Progress<'_, Measured>| {
+            if let Some(report) = measure(&space, &sizes, &|| progress.superseded()) {
+                progress.emit((key.0, key.1, Box::new(report)));
+            }
+        };
+        if let Some(measured) = self.coverage_worker.submit(ctx, job) {
+            self.coverage_measured(measured);
+        }
     }
 }

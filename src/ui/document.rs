@@ -12,6 +12,15 @@ use crate::rig::sidecar::SculptedShapes;
 use crate::rig::{LoadedProject, Project, linked_dofs};
 use std::path::PathBuf;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// A revision no document of this process has had: revisions come from one counter, so that a
+/// result computed for another document (a rebuild or a coverage still running when a file was
+/// opened) never matches this one's.
+fn next_revision() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
 
 /// What one undo step restores: the project and the mesh it was edited against.
 #[derive(Clone, Debug)]
@@ -52,8 +61,8 @@ pub struct Document {
     pub region: usize,
     /// The selected pose of the selected region (kept in range by every edit).
     pub selected_pose: Option<usize>,
-    /// Bumped on every change of the project or its mesh (edit, undo, redo), so derived data can tell
-    /// it changed without comparing it.
+    /// New on every change of the project or its mesh (edit, undo, redo), so derived data can tell
+    /// it changed without comparing it; unique in the process ([`next_revision`]).
     pub revision: u64,
     /// Which state of the project this is: each edit makes a new one, undo and redo go back to one.
     content: u64,
@@ -98,7 +107,7 @@ impl Document {
             values,
             region: 0,
             selected_pose: None,
-            revision: 0,
+            revision: next_revision(),
             content: 0,
             saved_content: 0,
             next_content: 1,
@@ -212,7 +221,7 @@ impl Document {
     pub fn mark_saved(&mut self, path: PathBuf, project: Project) {
         if project != self.project {
             self.project = project;
-            self.revision += 1;
+            self.revision = next_revision();
         }
         self.saved_content = self.content;
         self.path = Some(path);
@@ -221,7 +230,7 @@ impl Document {
     /// Marks the project as changed without an undo step (recovered changes that still need a save).
     pub fn mark_changed(&mut self) {
         self.content = self.fresh_content();
-        self.revision += 1;
+        self.revision = next_revision();
     }
 
     fn fresh_content(&mut self) -> u64 {
@@ -282,7 +291,7 @@ impl Document {
     }
 
     fn after_change(&mut self) {
-        self.revision += 1;
+        self.revision = next_revision();
         self.derive_asset_or_report();
         self.sync_values();
         self.region = self
@@ -431,6 +440,18 @@ mod tests {
         assert!(doc.redo());
         assert_eq!(doc.asset().vertex_count(), 0);
         assert_eq!(doc.mesh_file.as_deref(), Some(Path::new("/m/other.glb")));
+    }
+
+    #[test]
+    fn no_two_documents_share_a_revision() {
+        // A result still running for the demo must not match the file opened after it.
+        let mut first = Document::from_loaded(crate::demo::demo_project().unwrap(), None);
+        let second = Document::from_loaded(crate::demo::demo_project().unwrap(), None);
+        assert_ne!(first.revision, second.revision);
+        let before = first.revision;
+        first.mark_changed();
+        assert_ne!(first.revision, before);
+        assert_ne!(first.revision, second.revision);
     }
 
     #[test]

@@ -36,8 +36,6 @@ pub enum JobDone {
     Rebuilt(u64, Result<PoseDriver, RegionError>),
     /// A native file dialog closed.
     Dialog(FilePurpose, NativeAnswer),
-    /// The coverage of region `region` at document revision `revision` was measured.
-    Coverage(u64, usize, Box<CoverageReport>),
 }
 
 /// What the coverage panel shows of one region.
@@ -99,7 +97,6 @@ impl Jobs {
                 JobDone::Mesh(..) => "importing",
                 JobDone::Rebuilt(..) => "rebuilding",
                 JobDone::Dialog(..) => "dialog",
-                JobDone::Coverage(..) => "coverage",
             };
             if let Some(i) = self.running.iter().position(|l| *l == label) {
                 self.running.remove(i);

@@ -31,6 +31,7 @@ mod status;
 mod viewport;
 mod views;
 mod weights;
+mod worker;
 
 pub use app::{EditorApp, EditorOptions};
 pub use command::{Command, DialogRequest, FilePurpose};

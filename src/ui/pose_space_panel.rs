@@ -24,6 +24,7 @@ pub fn pose_space_panel_ui(
         doc.values.get(r),
     ) else {
         ui.label("No pose space yet: add a region with poses.");
+        view.hide_slice();
         return;
     };
     let shape_names = derived.shape_names();

@@ -5,8 +5,8 @@
 
 use super::colors::shape_color;
 use super::model::{GAUSSIAN_EPSILON, Model, build_baselines};
-use super::worker::Worker;
 use crate::interp::Locator;
+use crate::ui::worker::Worker;
 use egui::{Color32, Ui};
 use egui_plot::{Axis, Line, LineStyle, Plot, PlotPoints, Span};
 use std::collections::VecDeque;

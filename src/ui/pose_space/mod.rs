@@ -33,7 +33,6 @@ mod strip;
 mod three_d;
 mod toolbar;
 pub mod words;
-mod worker;
 
 pub use curves::{CurvePath, HISTORY_LEN, History};
 pub use three_d::Orbit;
@@ -209,6 +208,12 @@ impl PoseSpaceView {
         self.slice.is_stale()
     }
 
+    /// Tells the view that no slice is on screen this frame (no pose space to show), so that none is
+    /// waited for.
+    pub fn hide_slice(&mut self) {
+        self.slice.hide();
+    }
+
     /// How long the last slice took on the worker thread, in milliseconds.
     pub fn last_slice_millis(&self) -> Option<f64> {
         self.slice.last_millis
@@ -298,6 +303,7 @@ pub fn pose_space_view_ui(
     values: &mut [f64],
 ) -> PoseSpaceAction {
     let Some(model) = view.prepare(ui, input, values) else {
+        view.slice.hide();
         return PoseSpaceAction::None;
     };
     let d = model.space.dim();
@@ -314,8 +320,10 @@ pub fn pose_space_view_ui(
         ink: ui.visuals().strong_text_color(),
     };
     let action = if d == 1 {
+        view.slice.hide();
         strip_ui(ui, view, &scene, values)
     } else if view.mode == ViewMode::ThreeD && d >= 3 {
+        view.slice.hide();
         three_d_ui(ui, view, &scene)
     } else {
         plane_ui(ui, view, &scene, values)

@@ -58,6 +58,8 @@ pub(super) fn plane_ui(
         if let Some(simplex) = scene.active() {
             slice_layer::paint_active(&painter, &frame, model, &scene.u, axes, simplex, scene.ink);
         }
+    } else {
+        view.slice.hide();
     }
     if projecting {
         projection_layer::paint(&painter, &frame, model, axes, scene.active(), scene.ink);

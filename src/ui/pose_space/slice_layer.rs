@@ -6,8 +6,8 @@
 use super::colors::CellPalette;
 use super::model::Model;
 use super::plane::PlaneFrame;
-use super::worker::{Progress, Worker};
 use crate::interp::{PoseSpace, Segment, Slice, SliceSpec, hull_section, simplex_section};
+use crate::ui::worker::{Progress, Worker};
 use egui::{Color32, ColorImage, Painter, Rect, Stroke, TextureHandle, TextureOptions, pos2};
 use std::sync::Arc;
 use std::time::Instant;
@@ -215,6 +215,13 @@ impl SliceLayer {
                 });
             }
         }
+    }
+
+    /// Forgets the slice asked for, when the view no longer shows one (another mode, another
+    /// document, no region): a result still on its way is no longer waited for, and a later
+    /// [`SliceLayer::update`] asks again.
+    pub fn hide(&mut self) {
+        self.requested = None;
     }
 
     /// Whether the slice on screen is older or coarser than the one asked for.

@@ -1,6 +1,7 @@
 //! A background thread that runs only the latest job: while it computes, newer submissions replace the
 //! queued one, so a slider drag costs at most one job behind and never stalls a frame. A job may send
 //! several results (a coarse one first) and can ask whether it has been superseded, to stop early.
+//! Dropping the worker supersedes the job it is running and ends its thread once that job returns.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -132,6 +133,14 @@ impl<T: Send + 'static> Worker<T> {
     }
 }
 
+impl<T> Drop for Worker<T> {
+    /// The running job is told it is superseded (its results would reach no one); the thread ends
+    /// when it returns, as its job channel is closed.
+    fn drop(&mut self) {
+        self.latest.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
@@ -166,5 +175,25 @@ mod tests {
         }
         // Job 1 ran (it had started), knew it was superseded; 2 to 4 were dropped unrun.
         assert_eq!(seen, vec![(1, true), (5, false)]);
+    }
+
+    #[test]
+    fn dropping_the_worker_supersedes_its_running_job_and_ends_the_thread() {
+        let ctx = egui::Context::default();
+        let mut worker = Worker::<()>::new("test worker");
+        let (started_tx, started_rx) = channel();
+        let (stopped_tx, stopped_rx) = channel();
+        worker.submit(&ctx, move |p| {
+            let _ = started_tx.send(());
+            let start = Instant::now();
+            while !p.superseded() && start.elapsed() < Duration::from_secs(10) {
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            let _ = stopped_tx.send(p.superseded());
+        });
+        started_rx.recv_timeout(Duration::from_secs(10)).unwrap();
+        drop(worker);
+        // The job saw it was superseded well before its own ten-second limit.
+        assert_eq!(stopped_rx.recv_timeout(Duration::from_secs(5)), Ok(true));
     }
 }
