@@ -12,7 +12,7 @@ use posespace::ui::pose_space::{
     PoseSpaceAction, PoseSpaceInput, PoseSpaceView, ViewMode, pose_space_ui,
 };
 use std::path::Path;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 struct State {
     view: PoseSpaceView,
@@ -83,7 +83,7 @@ fn drag(h: &mut Harness<'_, State>, from: Pos2, to: Pos2) {
         h.step();
     }
     h.drop_at(to);
-    h.run();
+    settle(h);
 }
 
 fn click(h: &mut Harness<'_, State>, at: Pos2) {
@@ -92,18 +92,31 @@ fn click(h: &mut Harness<'_, State>, at: Pos2) {
     h.drag_at(at);
     h.step();
     h.drop_at(at);
-    h.run();
+    settle(h);
 }
 
-/// Steps the view until its worker's slice has arrived (at most `tries` steps of 10 ms).
-fn wait_for_slice(h: &mut Harness<'_, State>, tries: usize) {
-    for _ in 0..tries {
-        if h.state().view.last_slice_millis().is_some() && !h.state().view.is_computing() {
-            break;
+/// Runs frames until the view's worker has nothing in flight and egui asks for no more repaints.
+/// The worker's results arrive (and ask for a repaint) whenever its thread finishes, so a plain
+/// `Harness::run` could see a repaint land after its step budget; a view still computing after a
+/// minute fails the test, as it would never fall idle for a user either.
+fn settle(h: &mut Harness<'_, State>) {
+    let started = Instant::now();
+    loop {
+        if !h.state().view.is_computing() && h.try_run().is_ok() && !h.state().view.is_computing() {
+            return;
         }
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "the pose-space view did not fall idle in 60 s"
+        );
         std::thread::sleep(Duration::from_millis(10));
         h.step();
     }
+}
+
+/// Settles the view and checks that its worker's slice has arrived.
+fn wait_for_slice(h: &mut Harness<'_, State>) {
+    settle(h);
     assert!(
         h.state().view.last_slice_millis().is_some(),
         "no slice arrived"
@@ -123,7 +136,7 @@ fn dragging_the_pose_moves_the_two_axis_sliders_only() {
         pose_index(&region, "flex_90"),
     );
     let mut h = harness(State::new(region, vec![30.0, 20.0, 60.0]));
-    h.run();
+    settle(&mut h);
     let view = &h.state().view;
     assert_eq!(
         view.axes[..2],
@@ -168,7 +181,7 @@ fn dragging_the_pose_moves_the_two_axis_sliders_only() {
 #[test]
 fn dragging_clamps_to_the_dof_limits() {
     let mut h = harness(State::new(demo_region(), vec![80.0, 10.0, 0.0]));
-    h.run();
+    settle(&mut h);
     let marker = h.state().view.marker_position().unwrap();
     drag(&mut h, marker, marker + Vec2::new(400.0, 0.0));
     assert_eq!(h.state().values[0], 90.0);
@@ -180,7 +193,7 @@ fn clicking_a_sample_goes_to_its_pose() {
     let region = demo_region();
     let target = pose_index(&region, "abduct_45_flex_45");
     let mut h = harness(State::new(region, vec![10.0, 60.0, 0.0]));
-    h.run();
+    settle(&mut h);
     let at = h.state().view.sample_position(target).unwrap();
     click(&mut h, at);
     let s = h.state();
@@ -197,8 +210,8 @@ fn the_slice_arrives_from_its_worker_and_drags_like_the_projection() {
     let mut state = State::new(demo_region(), vec![30.0, 20.0, 60.0]);
     state.view.mode = ViewMode::Slice;
     let mut h = harness(state);
-    h.run();
-    wait_for_slice(&mut h, 500);
+    settle(&mut h);
+    wait_for_slice(&mut h);
     let marker = h.state().view.marker_position().unwrap();
     drag(&mut h, marker, marker + Vec2::new(-30.0, 0.0));
     let s = h.state();
@@ -216,7 +229,7 @@ fn the_3d_view_orbits_and_clicks_go_to_poses() {
     let mut state = State::new(region, vec![30.0, 20.0, 60.0]);
     state.view.mode = ViewMode::ThreeD;
     let mut h = harness(state);
-    h.run();
+    settle(&mut h);
     let before = h.state().view.orbit;
     let at = h.state().view.sample_position(target).unwrap();
     click(&mut h, at);
@@ -264,7 +277,7 @@ fn a_one_dof_region_gets_a_strip() {
         settings: Default::default(),
     };
     let mut h = harness(State::new(region, vec![35.0]));
-    h.run();
+    settle(&mut h);
     let marker = h.state().view.marker_position().unwrap();
     drag(&mut h, marker, marker + Vec2::new(30.0, 20.0));
     let v = h.state().values[0];
@@ -323,12 +336,12 @@ fn a_6d_region_works_in_every_mode() {
     for mode in [ViewMode::Projection, ViewMode::Slice, ViewMode::ThreeD] {
         h.state_mut().view.mode = mode;
         h.state_mut().view.axes = [1, 4, 2];
-        h.run();
+        settle(&mut h);
         assert!(h.state().view.marker_position().is_some(), "{mode:?}");
         assert!(h.state().view.sample_position(7).is_some(), "{mode:?}");
     }
     h.state_mut().view.mode = ViewMode::Slice;
-    wait_for_slice(&mut h, 1000);
+    wait_for_slice(&mut h);
     let marker = h.state().view.marker_position().unwrap();
     drag(&mut h, marker, marker + Vec2::new(20.0, 20.0));
     let v = &h.state().values;
