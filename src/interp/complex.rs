@@ -5,6 +5,7 @@ use super::cells::{Subdivision, determinant};
 use super::delaunay::{NONE, Triangulation};
 use super::grid::StartGrid;
 use super::locate::MAX_DIM;
+use super::nearest::HullPoints;
 use super::parallel;
 use rustc_hash::FxHashMap;
 
@@ -58,8 +59,8 @@ pub(crate) struct Hull {
     pub projection: Vec<f64>,
     /// Samples that are vertices of the hull.
     pub samples: Vec<u32>,
-    /// Their coordinates, `dim` per sample.
-    pub sample_coords: Vec<f64>,
+    /// Their coordinates, in both layouts Wolfe's method reads.
+    pub sample_points: HullPoints,
     /// Hull facet incident to each vertex (`NONE` for interior vertices).
     pub vertex_facet: Vec<u32>,
 }
@@ -324,10 +325,13 @@ impl Complex {
             .filter(|&v| hull.vertex_facet[v as usize] != NONE)
             .collect();
         samples.sort_unstable();
-        hull.sample_coords = samples
-            .iter()
-            .flat_map(|&v| self.vertex(v).iter().copied())
-            .collect();
+        hull.sample_points = HullPoints::new(
+            samples
+                .iter()
+                .flat_map(|&v| self.vertex(v).iter().copied())
+                .collect(),
+            k,
+        );
         hull.samples = samples;
         // Ridge adjacency between hull facets.
         hull.ridge_neighbors = vec![NONE; hull.facets.len() * w];

@@ -390,7 +390,7 @@ impl Complex {
             }
         }
         let mut x = [0.0; MAX_DIM];
-        nearest_point_of_hull_k::<K>(&self.hull.sample_coords, z, &mut x[..k]);
+        nearest_point_of_hull_k::<K>(&self.hull.sample_points, z, &mut x[..k]);
         let distance = (0..k).map(|c| (x[c] - z[c]).powi(2)).sum::<f64>().sqrt();
         let f = self.boundary_walk_k::<K>(&x[..k], exit);
         self.project_onto_facet_k::<K>(f as usize, &x[..k], &mut bary);

@@ -2,48 +2,128 @@
 //!
 //! Used for poses outside the hull of the samples (the `Clamp` extrapolation): the nearest hull point is
 //! unique and depends continuously on the pose, so its weights do too. Wolfe's method works on the hull
-//! vertices directly and finishes in a few iterations of `O(vertices × dim)`.
+//! vertices directly and finishes in a few iterations of `O(vertices × dim)`. Those iterations' scans
+//! over every vertex are most of its time: [`HullPoints`] keeps the vertices axis by axis as well, so a
+//! scan runs over a block of vertices at once (one vector lane per vertex, each with the same
+//! operations in the same order as one at a time, so the same bits).
 
 /// Most points a support set can hold: one more than the largest dimension.
 const MAX_SUPPORT: usize = 9;
+
+/// Vertices per block of a scan: their running sums stay in registers (four SSE2 registers of two).
+const LANES: usize = 8;
+
+/// The points of a hull, row by row (one point's `dim` coordinates together, for the support set's
+/// small solves) and axis by axis in blocks of [`LANES`] points (one block's coordinates on one axis
+/// together, for the scans; the last block padded with zeros).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct HullPoints {
+    dim: usize,
+    rows: Vec<f64>,
+    /// Block `b` of axis `c` at `c * blocks + b`.
+    axes: Vec<[f64; LANES]>,
+}
+
+impl HullPoints {
+    /// The points of `rows` (`dim` coordinates each, row-major).
+    pub fn new(rows: Vec<f64>, dim: usize) -> Self {
+        let dim_or_1 = dim.max(1);
+        let n = rows.len() / dim_or_1;
+        let blocks = n.div_ceil(LANES);
+        let mut axes = vec![[0.0; LANES]; blocks * dim];
+        for (i, row) in rows.chunks_exact(dim_or_1).enumerate() {
+            for (c, &x) in row.iter().enumerate() {
+                axes[c * blocks + i / LANES][i % LANES] = x;
+            }
+        }
+        Self { dim, rows, axes }
+    }
+
+    /// How many points.
+    pub fn len(&self) -> usize {
+        self.rows.len() / self.dim.max(1)
+    }
+
+    /// For every point `v_i` in order, `sum_c a(c, v_i[c] - z[c])` accumulated over `c` from 0 up
+    /// (the sum starts at 0), handed to `each(i, value)`: one block of points at a time, each axis
+    /// of the block as one vector, the same operations in the same order for every point as one
+    /// at a time would do.
+    #[inline(always)]
+    fn scan<const K: usize>(
+        &self,
+        z: &[f64],
+        a: impl Fn(usize, f64) -> f64,
+        mut each: impl FnMut(usize, f64),
+    ) {
+        let n = self.len();
+        let blocks = n.div_ceil(LANES);
+        for block in 0..blocks {
+            let mut acc = [0.0f64; LANES];
+            for c in 0..K {
+                let column = &self.axes[c * blocks + block];
+                let zc = z[c];
+                for (sum, &v) in acc.iter_mut().zip(column) {
+                    *sum += a(c, v - zc);
+                }
+            }
+            let start = block * LANES;
+            if n - start >= LANES {
+                // A full block: a loop of known length, unrolled.
+                for (l, &value) in acc.iter().enumerate() {
+                    each(start + l, value);
+                }
+            } else {
+                // A copy, indexed by a run-time bound, so that `acc` itself can stay in registers.
+                let tail = acc;
+                for (l, &value) in tail[..n - start].iter().enumerate() {
+                    each(start + l, value);
+                }
+            }
+        }
+    }
+}
 
 /// Nearest point to `z` of the convex hull of `vertices` (each `z.len()` coordinates, row-major), written
 /// into `out`.
 #[cfg(test)]
 pub(crate) fn nearest_point_of_hull(vertices: &[f64], z: &[f64], out: &mut [f64]) {
+    let points = HullPoints::new(vertices.to_vec(), z.len());
     match z.len() {
-        1 => nearest_point_of_hull_k::<1>(vertices, z, out),
-        2 => nearest_point_of_hull_k::<2>(vertices, z, out),
-        3 => nearest_point_of_hull_k::<3>(vertices, z, out),
-        4 => nearest_point_of_hull_k::<4>(vertices, z, out),
-        5 => nearest_point_of_hull_k::<5>(vertices, z, out),
-        6 => nearest_point_of_hull_k::<6>(vertices, z, out),
-        7 => nearest_point_of_hull_k::<7>(vertices, z, out),
-        _ => nearest_point_of_hull_k::<8>(vertices, z, out),
+        1 => nearest_point_of_hull_k::<1>(&points, z, out),
+        2 => nearest_point_of_hull_k::<2>(&points, z, out),
+        3 => nearest_point_of_hull_k::<3>(&points, z, out),
+        4 => nearest_point_of_hull_k::<4>(&points, z, out),
+        5 => nearest_point_of_hull_k::<5>(&points, z, out),
+        6 => nearest_point_of_hull_k::<6>(&points, z, out),
+        7 => nearest_point_of_hull_k::<7>(&points, z, out),
+        _ => nearest_point_of_hull_k::<8>(&points, z, out),
     }
 }
 
 /// [`nearest_point_of_hull`] for a dimension `K = z.len()` known at compile time (the same arithmetic,
 /// with the loops over coordinates unrolled).
 pub(crate) fn nearest_point_of_hull_k<const K: usize>(
-    vertices: &[f64],
+    points: &HullPoints,
     z: &[f64],
     out: &mut [f64],
 ) {
     let k = K;
-    let n = vertices.len() / k;
+    let vertices = &points.rows[..];
     let p = |i: usize, c: usize| vertices[i * k + c] - z[c];
     let mut scale = 0.0f64;
     let mut first = 0;
     let mut best = f64::INFINITY;
-    for i in 0..n {
-        let d: f64 = (0..k).map(|c| p(i, c) * p(i, c)).sum();
-        scale = scale.max(d);
-        if d < best {
-            best = d;
-            first = i;
-        }
-    }
+    points.scan::<K>(
+        z,
+        |_, d| d * d,
+        |i, d| {
+            scale = scale.max(d);
+            if d < best {
+                best = d;
+                first = i;
+            }
+        },
+    );
     let tolerance = 1e-14 * scale.max(f64::MIN_POSITIVE);
     let mut support = [0usize; MAX_SUPPORT];
     let mut lambda = [0.0f64; MAX_SUPPORT];
@@ -60,17 +140,16 @@ pub(crate) fn nearest_point_of_hull_k<const K: usize>(
             break;
         }
         let (mut j, mut lowest) = (usize::MAX, f64::INFINITY);
-        for i in 0..n {
-            let row = &vertices[i * k..(i + 1) * k];
-            let mut dot = 0.0;
-            for c in 0..k {
-                dot += x[c] * (row[c] - z[c]);
-            }
-            if dot < lowest {
-                lowest = dot;
-                j = i;
-            }
-        }
+        points.scan::<K>(
+            z,
+            |c, d| x[c] * d,
+            |i, dot| {
+                if dot < lowest {
+                    lowest = dot;
+                    j = i;
+                }
+            },
+        );
         if j == usize::MAX || xx - lowest <= tolerance || support[..size].contains(&j) || size > k {
             break;
         }
@@ -244,5 +323,166 @@ mod tests {
                 assert!(dot <= 1e-10, "not optimal: {dot}");
             }
         }
+    }
+
+    /// The method as it was before the scans went axis by axis (one vertex at a time, row-major):
+    /// the reference the blocked scans must match bit for bit.
+    fn reference_nearest_k<const K: usize>(vertices: &[f64], z: &[f64], out: &mut [f64]) {
+        let k = K;
+        let n = vertices.len() / k;
+        let p = |i: usize, c: usize| vertices[i * k + c] - z[c];
+        let mut scale = 0.0f64;
+        let mut first = 0;
+        let mut best = f64::INFINITY;
+        for i in 0..n {
+            let d: f64 = (0..k).map(|c| p(i, c) * p(i, c)).sum();
+            scale = scale.max(d);
+            if d < best {
+                best = d;
+                first = i;
+            }
+        }
+        let tolerance = 1e-14 * scale.max(f64::MIN_POSITIVE);
+        let mut support = [0usize; MAX_SUPPORT];
+        let mut lambda = [0.0f64; MAX_SUPPORT];
+        let mut size = 1;
+        support[0] = first;
+        lambda[0] = 1.0;
+        let mut x = [0.0f64; MAX_SUPPORT];
+        for c in 0..k {
+            x[c] = p(first, c);
+        }
+        for _ in 0..(20 * (k + 1) + 50) {
+            let xx: f64 = x[..k].iter().map(|v| v * v).sum();
+            if xx <= tolerance {
+                break;
+            }
+            let (mut j, mut lowest) = (usize::MAX, f64::INFINITY);
+            for i in 0..n {
+                let row = &vertices[i * k..(i + 1) * k];
+                let mut dot = 0.0;
+                for c in 0..k {
+                    dot += x[c] * (row[c] - z[c]);
+                }
+                if dot < lowest {
+                    lowest = dot;
+                    j = i;
+                }
+            }
+            if j == usize::MAX
+                || xx - lowest <= tolerance
+                || support[..size].contains(&j)
+                || size > k
+            {
+                break;
+            }
+            support[size] = j;
+            lambda[size] = 0.0;
+            size += 1;
+            // Minor cycle: move towards the affine minimiser of the support until it lies inside its hull.
+            loop {
+                let Some(mu) = affine_minimizer(&support[..size], &p, k) else {
+                    size -= 1;
+                    break;
+                };
+                if mu[..size].iter().all(|&m| m > 1e-15) {
+                    lambda[..size].copy_from_slice(&mu[..size]);
+                    break;
+                }
+                let mut theta = 1.0f64;
+                for i in 0..size {
+                    let (l, m) = (lambda[i], mu[i]);
+                    if m <= 1e-15 && l - m > 0.0 {
+                        theta = theta.min(l / (l - m));
+                    }
+                }
+                for i in 0..size {
+                    lambda[i] += theta * (mu[i] - lambda[i]);
+                }
+                let mut kept = 0;
+                for i in 0..size {
+                    if lambda[i] > 1e-15 {
+                        support[kept] = support[i];
+                        lambda[kept] = lambda[i];
+                        kept += 1;
+                    }
+                }
+                size = kept;
+                if size == 0 {
+                    support[0] = j;
+                    lambda[0] = 1.0;
+                    size = 1;
+                }
+                let total: f64 = lambda[..size].iter().sum();
+                lambda[..size].iter_mut().for_each(|l| *l /= total);
+                if size == 1 {
+                    break;
+                }
+            }
+            for c in 0..k {
+                x[c] = (0..size).map(|i| lambda[i] * p(support[i], c)).sum();
+            }
+        }
+        for c in 0..k {
+            out[c] = x[c] + z[c];
+        }
+    }
+
+    fn reference_nearest(vertices: &[f64], z: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; z.len()];
+        match z.len() {
+            1 => reference_nearest_k::<1>(vertices, z, &mut out),
+            2 => reference_nearest_k::<2>(vertices, z, &mut out),
+            3 => reference_nearest_k::<3>(vertices, z, &mut out),
+            4 => reference_nearest_k::<4>(vertices, z, &mut out),
+            5 => reference_nearest_k::<5>(vertices, z, &mut out),
+            6 => reference_nearest_k::<6>(vertices, z, &mut out),
+            7 => reference_nearest_k::<7>(vertices, z, &mut out),
+            _ => reference_nearest_k::<8>(vertices, z, &mut out),
+        }
+        out
+    }
+
+    #[test]
+    fn the_blocked_scans_give_the_one_at_a_time_bits() {
+        let mut rng = crate::interp::random::SplitMix64::new(41);
+        let mut compared = 0;
+        for k in 1..=8 {
+            // Fewer points than a block, exactly one, several blocks with a ragged end, and the
+            // corners of the unit cube (2^k of them, many at the same distance: ties).
+            let corners: Vec<f64> = (0..1usize << k)
+                .flat_map(|i| (0..k).map(move |c| ((i >> c) & 1) as f64))
+                .collect();
+            for n in [3, LANES, 4 * LANES + 3, 150, 0] {
+                let verts: Vec<f64> = if n == 0 {
+                    corners.clone()
+                } else {
+                    (0..n * k).map(|_| rng.uniform()).collect()
+                };
+                for q in 0..40 {
+                    // Inside, just outside, and far outside the unit box; for the cube, on a grid
+                    // of halves as well, where several vertices tie.
+                    let spread = [0.5, 1.5, 40.0, 3.0][q % 4];
+                    let z: Vec<f64> = (0..k)
+                        .map(|_| {
+                            let t = 0.5 + spread * (rng.uniform() - 0.5);
+                            if q % 4 == 3 {
+                                (2.0 * t).round() / 2.0
+                            } else {
+                                t
+                            }
+                        })
+                        .collect();
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(
+                        bits(&nearest(&verts, &z)),
+                        bits(&reference_nearest(&verts, &z)),
+                        "k = {k}, n = {n}, z = {z:?}"
+                    );
+                    compared += 1;
+                }
+            }
+        }
+        assert_eq!(compared, 8 * 5 * 40);
     }
 }
