@@ -45,41 +45,90 @@ impl HullPoints {
     }
 
     /// For every point `v_i` in order, `sum_c a(c, v_i[c] - z[c])` accumulated over `c` from 0 up
-    /// (the sum starts at 0), handed to `each(i, value)`: one block of points at a time, each axis
-    /// of the block as one vector, the same operations in the same order for every point as one
-    /// at a time would do.
+    /// (the sum starts at 0), handed to `each` a [`Block`] at a time: each axis of a block is one
+    /// vector, with the same operations in the same order for every point as one at a time would do.
     #[inline(always)]
     fn scan<const K: usize>(
         &self,
         z: &[f64],
         a: impl Fn(usize, f64) -> f64,
-        mut each: impl FnMut(usize, f64),
+        mut each: impl FnMut(&Block),
     ) {
         let n = self.len();
         let blocks = n.div_ceil(LANES);
         for block in 0..blocks {
-            let mut acc = [0.0f64; LANES];
+            let mut values = [0.0f64; LANES];
             for c in 0..K {
                 let column = &self.axes[c * blocks + block];
                 let zc = z[c];
-                for (sum, &v) in acc.iter_mut().zip(column) {
+                for (sum, &v) in values.iter_mut().zip(column) {
                     *sum += a(c, v - zc);
                 }
             }
             let start = block * LANES;
-            if n - start >= LANES {
-                // A full block: a loop of known length, unrolled.
-                for (l, &value) in acc.iter().enumerate() {
-                    each(start + l, value);
-                }
-            } else {
-                // A copy, indexed by a run-time bound, so that `acc` itself can stay in registers.
-                let tail = acc;
-                for (l, &value) in tail[..n - start].iter().enumerate() {
-                    each(start + l, value);
-                }
+            each(&Block {
+                start,
+                len: LANES.min(n - start),
+                values,
+            });
+        }
+    }
+}
+
+/// The values of a scan for up to [`LANES`] consecutive points.
+struct Block {
+    /// The first point's index.
+    start: usize,
+    /// How many of `values` belong to points (the rest is padding).
+    len: usize,
+    values: [f64; LANES],
+}
+
+impl Block {
+    /// The points' `(index, value)`, in order.
+    #[inline(always)]
+    fn each(&self, mut f: impl FnMut(usize, f64)) {
+        if self.len == LANES {
+            // A full block: a loop of known length, unrolled.
+            for (l, &value) in self.values.iter().enumerate() {
+                f(self.start + l, value);
+            }
+        } else {
+            let tail = self.values;
+            for (l, &value) in tail[..self.len].iter().enumerate() {
+                f(self.start + l, value);
             }
         }
+    }
+
+    /// Whether some point's value is below `bound` (NaN never is): one vector comparison for a
+    /// full block, so that a scan for a minimum looks at each point only in the few blocks that
+    /// hold a new one.
+    #[inline(always)]
+    fn has_below(&self, bound: f64) -> bool {
+        let lowest = |values: &[f64]| {
+            values
+                .iter()
+                .fold(f64::INFINITY, |m, &v| if v < m { v } else { m })
+        };
+        let low = if self.len == LANES {
+            lowest(&self.values)
+        } else {
+            lowest(&self.values[..self.len.min(LANES)])
+        };
+        low < bound
+    }
+
+    /// The largest of the points' values (NaN ignored), or `floor` if it is larger.
+    #[inline(always)]
+    fn max_with(&self, floor: f64) -> f64 {
+        let mut m = floor;
+        self.each(|_, v| {
+            if v > m {
+                m = v;
+            }
+        });
+        m
     }
 }
 
@@ -116,11 +165,16 @@ pub(crate) fn nearest_point_of_hull_k<const K: usize>(
     points.scan::<K>(
         z,
         |_, d| d * d,
-        |i, d| {
-            scale = scale.max(d);
-            if d < best {
-                best = d;
-                first = i;
+        |block| {
+            // The largest is exact in any order; the first of the smallest is kept as before.
+            scale = block.max_with(scale);
+            if block.has_below(best) {
+                block.each(|i, d| {
+                    if d < best {
+                        best = d;
+                        first = i;
+                    }
+                });
             }
         },
     );
@@ -143,10 +197,14 @@ pub(crate) fn nearest_point_of_hull_k<const K: usize>(
         points.scan::<K>(
             z,
             |c, d| x[c] * d,
-            |i, dot| {
-                if dot < lowest {
-                    lowest = dot;
-                    j = i;
+            |block| {
+                if block.has_below(lowest) {
+                    block.each(|i, dot| {
+                        if dot < lowest {
+                            lowest = dot;
+                            j = i;
+                        }
+                    });
                 }
             },
         );
