@@ -101,22 +101,18 @@ impl Block {
         }
     }
 
-    /// Whether some point's value is below `bound` (NaN never is): one vector comparison for a
-    /// full block, so that a scan for a minimum looks at each point only in the few blocks that
-    /// hold a new one.
+    /// Whether some point's value is below `bound` (NaN never is): for a full block one vector
+    /// comparison per pair of lanes and no branch, so that a scan for a minimum looks at each point
+    /// only in the few blocks that hold a new one.
     #[inline(always)]
     fn has_below(&self, bound: f64) -> bool {
-        let lowest = |values: &[f64]| {
-            values
-                .iter()
-                .fold(f64::INFINITY, |m, &v| if v < m { v } else { m })
-        };
-        let low = if self.len == LANES {
-            lowest(&self.values)
+        let below = |values: &[f64]| values.iter().fold(false, |any, &v| any | (v < bound));
+        if self.len == LANES {
+            below(&self.values)
         } else {
-            lowest(&self.values[..self.len.min(LANES)])
-        };
-        low < bound
+            let tail = self.values;
+            below(&tail[..self.len.min(LANES)])
+        }
     }
 
     /// The largest of the points' values (NaN ignored), or `floor` if it is larger.
