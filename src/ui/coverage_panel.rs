@@ -59,6 +59,13 @@ pub fn coverage_ui(ui: &mut egui::Ui, doc: &Document, derived: &Derived, command
     };
     let names: Vec<String> = region.dofs.iter().map(|d| d.name.clone()).collect();
     ui.strong("Coverage");
+    if let Some(why) = derived.coverage_failure(r) {
+        ui.colored_label(
+            ui.visuals().error_fg_color,
+            format!("The coverage could not be measured: {why}"),
+        );
+        return;
+    }
     let Some(report) = derived.coverage_report(r) else {
         ui.horizontal(|ui| {
             ui.spinner();

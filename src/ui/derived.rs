@@ -32,6 +32,8 @@ pub struct Derived {
     pub eval_ms: f64,
     coverage: Option<Measured>,
     coverage_requested: Option<(u64, usize)>,
+    /// The measurement whose job ended without a report (it panicked), and why: not asked again.
+    coverage_failed: Option<((u64, usize), String)>,
     coverage_worker: Worker<Measured>,
 }
 
@@ -56,6 +58,7 @@ impl Default for Derived {
             eval_ms: 0.0,
             coverage: None,
             coverage_requested: None,
+            coverage_failed: None,
             coverage_worker: Worker::new("posespace coverage"),
         }
     }
@@ -90,6 +93,17 @@ impl Derived {
         match &self.coverage {
             Some((revision, r, report)) if *revision == self.driver_revision && *r == region => {
                 Some(report)
+            }
+            _ => None,
+        }
+    }
+
+    /// Why the coverage of region `region` could not be measured for the current pose spaces, if its
+    /// measurement failed.
+    pub fn coverage_failure(&self, region: usize) -> Option<&str> {
+        match &self.coverage_failed {
+            Some(((revision, r), why)) if *revision == self.driver_revision && *r == region => {
+                Some(why)
             }
             _ => None,
         }
@@ -212,11 +226,22 @@ impl Derived {
         region_poses: &[crate::rig::Pose],
         ctx: &egui::Context,
     ) {
+        // Idle first, then the results: an idle worker has sent everything it will, so a
+        // measurement still awaited after this poll ended without its report.
+        let idle = self.coverage_worker.is_idle();
         for measured in self.coverage_worker.poll() {
             self.coverage_measured(measured);
         }
+        let panic = self.coverage_worker.take_panic();
+        if idle && let Some(key) = self.coverage_requested.take() {
+            let why = panic.unwrap_or_else(|| "the measurement ended without a report".to_owned());
+            self.coverage_failed = Some((key, why));
+        }
         let key = (self.driver_revision, region);
-        if self.coverage_report(region).is_some() || self.coverage_requested == Some(key) {
+        if self.coverage_report(region).is_some()
+            || self.coverage_requested == Some(key)
+            || self.coverage_failure(region).is_some()
+        {
             return;
         }
         let Some(region_space) = self.space(region) else {
@@ -244,5 +269,57 @@ impl Derived {
         if let Some(measured) = self.coverage_worker.submit(ctx, job) {
             self.coverage_measured(measured);
         }
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::{Derived, Document, Jobs};
+    use crate::ui::jobs::CoverageReport;
+    use std::time::{Duration, Instant};
+
+    fn panicking_measure(
+        _: &crate::interp::PoseSpace,
+        _: &[f64],
+        _: &dyn Fn() -> bool,
+    ) -> Option<CoverageReport> {
+        panic!("the measurement broke")
+    }
+
+    #[test]
+    fn a_measurement_that_panics_is_reported_once_and_not_waited_for() {
+        let demo = crate::demo::demo_project().unwrap();
+        let doc = Document::from_loaded(demo, None);
+        let ctx = egui::Context::default();
+        let mut jobs = Jobs::default();
+        let mut derived = Derived::default();
+        derived.update(&doc, &mut jobs, &ctx);
+        let poses = doc.project.regions[0].poses.clone();
+        derived.request_coverage(0, panicking_measure, doc.asset(), &poses, &ctx);
+        assert!(derived.is_measuring());
+        let start = Instant::now();
+        while derived.is_measuring() {
+            assert!(
+                start.elapsed() < Duration::from_secs(30),
+                "still measuring: a failed job is waited for forever"
+            );
+            std::thread::sleep(Duration::from_millis(2));
+            derived.request_coverage(0, panicking_measure, doc.asset(), &poses, &ctx);
+        }
+        assert_eq!(
+            derived.coverage_failure(0),
+            Some("the measurement broke"),
+            "the panel can say why"
+        );
+        assert!(derived.coverage_report(0).is_none());
+        // Not asked again every frame for the same pose spaces.
+        derived.request_coverage(0, panicking_measure, doc.asset(), &poses, &ctx);
+        assert!(!derived.is_measuring());
+        assert_eq!(
+            derived.coverage_failure(1),
+            None,
+            "another region is its own"
+        );
     }
 }

@@ -2,6 +2,9 @@
 //! queued one, so a slider drag costs at most one job behind and never stalls a frame. A job may send
 //! several results (a coarse one first) and can ask whether it has been superseded, to stop early.
 //! Dropping the worker supersedes the job it is running and ends its thread once that job returns.
+//! A job that panics is caught: the thread goes on with the next job, and the worker reports the
+//! panic ([`Worker::take_panic`]) and falls idle ([`Worker::is_idle`]), so that no view waits forever
+//! for a result that will not come.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -27,12 +30,23 @@ impl<T> Progress<'_, T> {
 
 type Job<T> = Box<dyn FnOnce(&mut Progress<'_, T>) + Send>;
 
+/// What the thread sends back: a job's result, or the message of a job that panicked.
+enum Outcome<T> {
+    Result(T),
+    Panicked(String),
+}
+
 /// One worker thread (started on first use) and the results it sends back.
 pub(crate) struct Worker<T> {
     name: &'static str,
     jobs: Option<Sender<(u64, Job<T>)>>,
-    results: Option<Receiver<T>>,
+    results: Option<Receiver<Outcome<T>>>,
+    /// The generation of the newest job submitted.
     latest: Arc<AtomicU64>,
+    /// The generation of the last job the thread finished (returned or panicked).
+    finished: Arc<AtomicU64>,
+    /// The message of the last job that panicked, until taken.
+    panicked: Option<String>,
     /// Whether starting the thread failed: jobs then run on the caller's thread.
     inline: bool,
 }
@@ -45,6 +59,8 @@ impl<T: Send + 'static> Worker<T> {
             jobs: None,
             results: None,
             latest: Arc::new(AtomicU64::new(0)),
+            finished: Arc::new(AtomicU64::new(0)),
+            panicked: None,
             inline: false,
         }
     }
@@ -78,18 +94,26 @@ impl<T: Send + 'static> Worker<T> {
         let mut last = None;
         let mut emit = |r: T| last = Some(r);
         let never = || false;
-        boxed(&mut Progress {
-            emit: &mut emit,
-            superseded: &never,
-        });
+        let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            boxed(&mut Progress {
+                emit: &mut emit,
+                superseded: &never,
+            })
+        }));
+        self.finished.store(generation, Ordering::SeqCst);
+        if let Err(payload) = ran {
+            self.panicked = Some(panic_message(payload.as_ref()));
+            return None;
+        }
         last
     }
 
     fn start(&mut self, ctx: &egui::Context) {
         let (job_tx, job_rx) = channel::<(u64, Job<T>)>();
-        let (result_tx, result_rx) = channel::<T>();
+        let (result_tx, result_rx) = channel::<Outcome<T>>();
         let ctx = ctx.clone();
         let latest = Arc::clone(&self.latest);
+        let finished = Arc::clone(&self.finished);
         let spawned = std::thread::Builder::new()
             .name(self.name.to_owned())
             .spawn(move || {
@@ -104,15 +128,24 @@ impl<T: Send + 'static> Worker<T> {
                     }
                     let (generation, job) = next;
                     let mut emit = |r: T| {
-                        if result_tx.send(r).is_ok() {
+                        if result_tx.send(Outcome::Result(r)).is_ok() {
                             ctx.request_repaint();
                         }
                     };
                     let superseded = || latest.load(Ordering::SeqCst) > generation;
-                    job(&mut Progress {
-                        emit: &mut emit,
-                        superseded: &superseded,
-                    });
+                    let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                        job(&mut Progress {
+                            emit: &mut emit,
+                            superseded: &superseded,
+                        })
+                    }));
+                    if let Err(payload) = ran {
+                        let _ = result_tx.send(Outcome::Panicked(panic_message(payload.as_ref())));
+                    }
+                    // After its results are sent: whoever sees the worker idle and then polls has
+                    // every result of this job.
+                    finished.store(generation, Ordering::SeqCst);
+                    ctx.request_repaint();
                 }
             });
         match spawned {
@@ -126,11 +159,39 @@ impl<T: Send + 'static> Worker<T> {
 
     /// The results that arrived since the last call, oldest first.
     pub fn poll(&mut self) -> Vec<T> {
-        self.results
-            .as_ref()
-            .map(|r| r.try_iter().collect())
-            .unwrap_or_default()
+        let Some(results) = &self.results else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for outcome in results.try_iter() {
+            match outcome {
+                Outcome::Result(r) => out.push(r),
+                Outcome::Panicked(message) => self.panicked = Some(message),
+            }
+        }
+        out
     }
+
+    /// Whether every job submitted has finished (returned or panicked). Ask before [`Self::poll`]:
+    /// a worker idle then has sent all it will, so a result still missing after that poll never
+    /// comes.
+    pub fn is_idle(&self) -> bool {
+        self.finished.load(Ordering::SeqCst) >= self.latest.load(Ordering::SeqCst)
+    }
+
+    /// The message of the last job that panicked since the last call (seen by [`Self::poll`]).
+    pub fn take_panic(&mut self) -> Option<String> {
+        self.panicked.take()
+    }
+}
+
+/// The text a panic was raised with, where it is a string.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| (*s).to_owned())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic without a message".to_owned())
 }
 
 impl<T> Drop for Worker<T> {
@@ -195,5 +256,33 @@ mod tests {
         drop(worker);
         // The job saw it was superseded well before its own ten-second limit.
         assert_eq!(stopped_rx.recv_timeout(Duration::from_secs(5)), Ok(true));
+    }
+
+    #[test]
+    fn a_panicking_job_is_reported_the_worker_falls_idle_and_runs_the_next_job() {
+        let ctx = egui::Context::default();
+        let mut worker = Worker::<u32>::new("test worker");
+        assert!(worker.is_idle(), "nothing submitted");
+        let first = worker.submit(&ctx, |_| panic!("a bug in a job"));
+        assert!(first.is_none(), "a thread runs the job");
+        let start = Instant::now();
+        // Idle first, then poll: the panic has been sent by the time the worker is idle.
+        while !worker.is_idle() {
+            assert!(start.elapsed() < Duration::from_secs(10), "never idle");
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        assert!(worker.poll().is_empty(), "no result");
+        assert_eq!(worker.take_panic().as_deref(), Some("a bug in a job"));
+        assert_eq!(worker.take_panic(), None, "reported once");
+        // The same thread goes on: the next job's result arrives from it, not inline.
+        assert!(worker.submit(&ctx, |p| p.emit(7)).is_none());
+        assert!(!worker.inline);
+        let mut seen = Vec::new();
+        while seen.is_empty() {
+            seen = worker.poll();
+            assert!(start.elapsed() < Duration::from_secs(10), "no result");
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        assert_eq!(seen, vec![7]);
     }
 }

@@ -49,6 +49,8 @@ pub(crate) struct SliceLayer {
     shown: Option<Shown>,
     /// Milliseconds the last full slice took on the worker (classification, image and hull section).
     pub last_millis: Option<f64>,
+    /// The slice asked for whose job ended without it (it panicked), and why: not waited for.
+    failed: Option<(SliceKey, String)>,
 }
 
 impl Default for SliceLayer {
@@ -58,6 +60,7 @@ impl Default for SliceLayer {
             requested: None,
             shown: None,
             last_millis: None,
+            failed: None,
         }
     }
 }
@@ -189,8 +192,26 @@ impl SliceLayer {
                 self.take(ctx, done);
             }
         }
+        // Idle first, then the results: an idle worker has sent everything it will.
+        let idle = self.worker.is_idle();
         for done in self.worker.poll() {
             self.take(ctx, done);
+        }
+        let panic = self.worker.take_panic();
+        if idle
+            && self.is_stale()
+            && let Some(requested) = &self.requested
+        {
+            let why = panic.unwrap_or_else(|| "the slice's job ended without a result".to_owned());
+            self.failed = Some((requested.clone(), why));
+        }
+    }
+
+    /// Why the slice asked for could not be computed, if its job failed.
+    pub fn failure(&self) -> Option<&str> {
+        match (&self.failed, &self.requested) {
+            (Some((key, why)), Some(requested)) if key == requested => Some(why),
+            _ => None,
         }
     }
 
@@ -224,8 +245,12 @@ impl SliceLayer {
         self.requested = None;
     }
 
-    /// Whether the slice on screen is older or coarser than the one asked for.
+    /// Whether the slice on screen is older or coarser than the one asked for, and that one is
+    /// still on its way (not failed).
     pub fn is_stale(&self) -> bool {
+        if self.failure().is_some() {
+            return false;
+        }
         match (&self.shown, &self.requested) {
             (Some(shown), Some(requested)) => shown.coarse || &shown.key != requested,
             (None, requested) => requested.is_some(),

@@ -160,6 +160,12 @@ pub(super) fn status_ui(ui: &mut Ui, view: &PoseSpaceView, scene: &Scene<'_>) {
         if view.is_computing() {
             text.push_str(" (updating…)");
         }
+        if let Some(why) = view.slice.failure() {
+            text.push_str(&format!(
+                "{}the slice could not be computed: {why}",
+                if text.is_empty() { "" } else { "; " }
+            ));
+        }
         if !text.is_empty() {
             ui.weak(text);
         }
