@@ -226,15 +226,14 @@ impl Derived {
         region_poses: &[crate::rig::Pose],
         ctx: &egui::Context,
     ) {
-        // Idle first, then the results: an idle worker has sent everything it will, so a
-        // measurement still awaited after this poll ended without its report.
-        let idle = self.coverage_worker.is_idle();
-        for measured in self.coverage_worker.poll() {
+        let polled = self.coverage_worker.poll();
+        let missing = polled.missing("the measurement ended without a report");
+        for measured in polled.results {
             self.coverage_measured(measured);
         }
-        let panic = self.coverage_worker.take_panic();
-        if idle && let Some(key) = self.coverage_requested.take() {
-            let why = panic.unwrap_or_else(|| "the measurement ended without a report".to_owned());
+        if let Some(why) = missing
+            && let Some(key) = self.coverage_requested.take()
+        {
             self.coverage_failed = Some((key, why));
         }
         let key = (self.driver_revision, region);

@@ -2,9 +2,9 @@
 //! queued one, so a slider drag costs at most one job behind and never stalls a frame. A job may send
 //! several results (a coarse one first) and can ask whether it has been superseded, to stop early.
 //! Dropping the worker supersedes the job it is running and ends its thread once that job returns.
-//! A job that panics is caught: the thread goes on with the next job, and the worker reports the
-//! panic ([`Worker::take_panic`]) and falls idle ([`Worker::is_idle`]), so that no view waits forever
-//! for a result that will not come.
+//! A job that panics is caught: the thread goes on with the next job, and [`Worker::poll`] says
+//! when every job submitted has ended and why a result is missing, so that no view waits forever for
+//! a result that will not come.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -36,6 +36,26 @@ enum Outcome<T> {
     Panicked(String),
 }
 
+/// What [`Worker::poll`] found.
+pub(crate) struct Polled<T> {
+    /// The results that arrived since the last poll, oldest first.
+    pub results: Vec<T>,
+    /// Whether every job submitted had ended (returned or panicked) before these results were
+    /// taken: then they are all the results there will be.
+    all_done: bool,
+    /// The message of a job that panicked, given with the first poll that finds every job ended.
+    panic: Option<String>,
+}
+
+impl<T> Polled<T> {
+    /// Why a result still awaited once [`Self::results`] are taken in will never come (the panic's
+    /// message, else `otherwise`); `None` while a job is still running.
+    pub fn missing(&self, otherwise: &str) -> Option<String> {
+        self.all_done
+            .then(|| self.panic.clone().unwrap_or_else(|| otherwise.to_owned()))
+    }
+}
+
 /// One worker thread (started on first use) and the results it sends back.
 pub(crate) struct Worker<T> {
     name: &'static str,
@@ -45,7 +65,7 @@ pub(crate) struct Worker<T> {
     latest: Arc<AtomicU64>,
     /// The generation of the last job the thread finished (returned or panicked).
     finished: Arc<AtomicU64>,
-    /// The message of the last job that panicked, until taken.
+    /// The message of the last job that panicked, until a poll finds every job ended.
     panicked: Option<String>,
     /// Whether starting the thread failed: jobs then run on the caller's thread.
     inline: bool,
@@ -81,7 +101,7 @@ impl<T: Send + 'static> Worker<T> {
         let boxed = match &self.jobs {
             Some(jobs) => match jobs.send((generation, boxed)) {
                 Ok(()) => return None,
-                // The thread is gone (a job panicked): run here from now on.
+                // The thread is gone (it cannot go on): run here from now on.
                 Err(failed) => {
                     self.jobs = None;
                     self.results = None;
@@ -94,15 +114,10 @@ impl<T: Send + 'static> Worker<T> {
         let mut last = None;
         let mut emit = |r: T| last = Some(r);
         let never = || false;
-        let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            boxed(&mut Progress {
-                emit: &mut emit,
-                superseded: &never,
-            })
-        }));
+        let panicked = run_caught(boxed, &mut emit, &never);
         self.finished.store(generation, Ordering::SeqCst);
-        if let Err(payload) = ran {
-            self.panicked = Some(panic_message(payload.as_ref()));
+        if panicked.is_some() {
+            self.panicked = panicked;
             return None;
         }
         last
@@ -133,14 +148,8 @@ impl<T: Send + 'static> Worker<T> {
                         }
                     };
                     let superseded = || latest.load(Ordering::SeqCst) > generation;
-                    let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                        job(&mut Progress {
-                            emit: &mut emit,
-                            superseded: &superseded,
-                        })
-                    }));
-                    if let Err(payload) = ran {
-                        let _ = result_tx.send(Outcome::Panicked(panic_message(payload.as_ref())));
+                    if let Some(message) = run_caught(job, &mut emit, &superseded) {
+                        let _ = result_tx.send(Outcome::Panicked(message));
                     }
                     // After its results are sent: whoever sees the worker idle and then polls has
                     // every result of this job.
@@ -157,32 +166,40 @@ impl<T: Send + 'static> Worker<T> {
         }
     }
 
-    /// The results that arrived since the last call, oldest first.
-    pub fn poll(&mut self) -> Vec<T> {
-        let Some(results) = &self.results else {
-            return Vec::new();
-        };
-        let mut out = Vec::new();
-        for outcome in results.try_iter() {
+    /// The results (and panics) that arrived since the last call, and whether the jobs have all
+    /// ended. Whether they have is read before the results are taken: the thread marks a job ended
+    /// only after sending everything it sent, so a job seen ended has no result left to come.
+    pub fn poll(&mut self) -> Polled<T> {
+        let all_done = self.finished.load(Ordering::SeqCst) >= self.latest.load(Ordering::SeqCst);
+        let mut results = Vec::new();
+        for outcome in self.results.iter().flat_map(|r| r.try_iter()) {
             match outcome {
-                Outcome::Result(r) => out.push(r),
+                Outcome::Result(r) => results.push(r),
                 Outcome::Panicked(message) => self.panicked = Some(message),
             }
         }
-        out
+        // A panic is kept until its job is seen ended, so the poll that can tell a result is
+        // missing also has the reason.
+        let panic = if all_done { self.panicked.take() } else { None };
+        Polled {
+            results,
+            all_done,
+            panic,
+        }
     }
+}
 
-    /// Whether every job submitted has finished (returned or panicked). Ask before [`Self::poll`]:
-    /// a worker idle then has sent all it will, so a result still missing after that poll never
-    /// comes.
-    pub fn is_idle(&self) -> bool {
-        self.finished.load(Ordering::SeqCst) >= self.latest.load(Ordering::SeqCst)
-    }
-
-    /// The message of the last job that panicked since the last call (seen by [`Self::poll`]).
-    pub fn take_panic(&mut self) -> Option<String> {
-        self.panicked.take()
-    }
+/// Runs `job`, catching a panic: its message, or `None` when the job returned.
+fn run_caught<T>(
+    job: Job<T>,
+    emit: &mut dyn FnMut(T),
+    superseded: &dyn Fn() -> bool,
+) -> Option<String> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        job(&mut Progress { emit, superseded })
+    }))
+    .err()
+    .map(|payload| panic_message(payload.as_ref()))
 }
 
 /// The text a panic was raised with, where it is a string.
@@ -230,7 +247,7 @@ mod tests {
         let start = Instant::now();
         let mut seen = Vec::new();
         while !seen.iter().any(|&(i, _)| i == 5) {
-            seen.extend(worker.poll());
+            seen.extend(worker.poll().results);
             assert!(start.elapsed() < Duration::from_secs(10), "no result");
             std::thread::sleep(Duration::from_millis(1));
         }
@@ -262,24 +279,33 @@ mod tests {
     fn a_panicking_job_is_reported_the_worker_falls_idle_and_runs_the_next_job() {
         let ctx = egui::Context::default();
         let mut worker = Worker::<u32>::new("test worker");
-        assert!(worker.is_idle(), "nothing submitted");
+        assert_eq!(
+            worker.poll().missing("none"),
+            Some("none".to_owned()),
+            "nothing submitted: nothing to come"
+        );
         let first = worker.submit(&ctx, |_| panic!("a bug in a job"));
         assert!(first.is_none(), "a thread runs the job");
         let start = Instant::now();
-        // Idle first, then poll: the panic has been sent by the time the worker is idle.
-        while !worker.is_idle() {
-            assert!(start.elapsed() < Duration::from_secs(10), "never idle");
+        // Once the job has ended, the poll that says so has its panic too.
+        let polled = loop {
+            let polled = worker.poll();
+            if polled.all_done {
+                break polled;
+            }
+            assert!(polled.panic.is_none(), "a panic seen before its job ended");
+            assert!(start.elapsed() < Duration::from_secs(10), "never done");
             std::thread::sleep(Duration::from_millis(1));
-        }
-        assert!(worker.poll().is_empty(), "no result");
-        assert_eq!(worker.take_panic().as_deref(), Some("a bug in a job"));
-        assert_eq!(worker.take_panic(), None, "reported once");
+        };
+        assert!(polled.results.is_empty(), "no result");
+        assert_eq!(polled.missing("none").as_deref(), Some("a bug in a job"));
+        assert_eq!(worker.poll().panic, None, "reported once");
         // The same thread goes on: the next job's result arrives from it, not inline.
         assert!(worker.submit(&ctx, |p| p.emit(7)).is_none());
         assert!(!worker.inline);
         let mut seen = Vec::new();
         while seen.is_empty() {
-            seen = worker.poll();
+            seen = worker.poll().results;
             assert!(start.elapsed() < Duration::from_secs(10), "no result");
             std::thread::sleep(Duration::from_millis(1));
         }

@@ -211,7 +211,7 @@ impl Curves {
                 self.shown = Some(done);
             }
         }
-        if let Some(done) = self.worker.poll().pop() {
+        if let Some(done) = self.worker.poll().results.pop() {
             self.shown = Some(done);
         }
     }

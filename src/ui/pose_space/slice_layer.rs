@@ -192,17 +192,15 @@ impl SliceLayer {
                 self.take(ctx, done);
             }
         }
-        // Idle first, then the results: an idle worker has sent everything it will.
-        let idle = self.worker.is_idle();
-        for done in self.worker.poll() {
+        let polled = self.worker.poll();
+        let missing = polled.missing("the slice's job ended without a result");
+        for done in polled.results {
             self.take(ctx, done);
         }
-        let panic = self.worker.take_panic();
-        if idle
+        if let Some(why) = missing
             && self.is_stale()
             && let Some(requested) = &self.requested
         {
-            let why = panic.unwrap_or_else(|| "the slice's job ended without a result".to_owned());
             self.failed = Some((requested.clone(), why));
         }
     }
