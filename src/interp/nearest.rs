@@ -101,9 +101,9 @@ impl Block {
         }
     }
 
-    /// Whether some point's value is below `bound` (NaN never is): for a full block one vector
-    /// comparison per pair of lanes and no branch, so that a scan for a minimum looks at each point
-    /// only in the few blocks that hold a new one.
+    /// Whether some point's value is below `bound` (NaN never is): a comparison per lane, folded
+    /// without a branch, so that a scan for a minimum looks at each point only in the few blocks
+    /// that hold a new one.
     #[inline(always)]
     fn has_below(&self, bound: f64) -> bool {
         let below = |values: &[f64]| values.iter().fold(false, |any, &v| any | (v < bound));
@@ -111,7 +111,7 @@ impl Block {
             below(&self.values)
         } else {
             let tail = self.values;
-            below(&tail[..self.len.min(LANES)])
+            below(&tail[..self.len])
         }
     }
 
