@@ -19,8 +19,9 @@ const UNIT_ROUNDOFF: f64 = f64::EPSILON * 0.5;
 
 /// Sign of an `N × N` determinant from its `f64` approximation, or `None` when rounding could flip it.
 ///
-/// `m` is overwritten by its LU factors; `row_err[i]` bounds the max-norm of the error in row `i` of `m`
-/// against the exact matrix.
+/// `m` is overwritten by its LU factors; `row_max[i]` is the max-norm of row `i` of `m` and `row_err[i]`
+/// bounds the max-norm of the error in row `i` of `m` against the exact matrix (the callers know both
+/// from building the rows).
 ///
 /// The bound: Gaussian elimination with partial pivoting computes `L U = A + E` with
 /// `|E| <= γ_N |L| |U|` elementwise (Higham, Thm 9.3), and for row perturbations `D`,
@@ -30,11 +31,12 @@ const UNIT_ROUNDOFF: f64 = f64::EPSILON * 0.5;
 /// Orders up to [`EXPANSION_MAX_ORDER`] are expanded by minors over column subsets instead, and orders
 /// 4 and 5 by straight-line Laplace expansions ([`laplace4_det_sign`], [`laplace5_det_sign`]); there
 /// `input_rel` bounds the input error as a relative error of the permanent (see
-/// [`expansion_det_sign`]) and `row_err` is not used.
+/// [`expansion_det_sign`]) and the row bounds are not used.
 #[inline]
 fn filtered_det_sign<const N: usize>(
     m: &mut [[f64; N]; N],
-    row_err: &mut [f64; N],
+    row_max: &[f64; N],
+    row_err: &[f64; N],
     input_rel: f64,
 ) -> Option<Sign> {
     if N <= EXPANSION_MAX_ORDER {
@@ -54,20 +56,106 @@ fn filtered_det_sign<const N: usize>(
             laplace5_det_sign(&a, input_rel)
         };
     }
-    let mut row_max = [0.0f64; N];
-    for i in 0..N {
-        row_max[i] = m[i].iter().fold(0.0f64, |a, v| larger(a, v.abs()));
-        if row_max[i] == 0.0 {
+    match unpivoted_det_sign(*m, row_max, row_err) {
+        Some(sign) => Some(sign),
+        None => eliminated_det_sign(m, row_max, row_err),
+    }
+}
+
+/// The first try of [`eliminated_det_sign`]: elimination without pivoting, with the same bound.
+///
+/// Higham's backward error `|E| <= γ_N |L| |U|` holds for elimination in any row order, and the bound
+/// uses the computed `|L| |U|`, so leaving out the pivot search and the row swaps costs certainty only
+/// when a small pivot makes the multipliers large: then the bound fails and the pivoted elimination
+/// decides (on the build benchmark's sets of 5 and 6 dimensions it never had to).
+///
+/// The steps are spelled out one per column ([`UnpivotedElimination::step`] with a literal column),
+/// so every loop has a constant length and only the entries right of the diagonal are updated.
+#[inline]
+fn unpivoted_det_sign<const N: usize>(
+    m: [[f64; N]; N],
+    row_max: &[f64; N],
+    row_err: &[f64; N],
+) -> Option<Sign> {
+    let mut e = UnpivotedElimination {
+        m,
+        lu_sum: [0.0; N],
+        det: 1.0,
+        base_product: 1.0,
+        relative: 0.0,
+        gamma: (N as f64 * UNIT_ROUNDOFF) / (1.0 - N as f64 * UNIT_ROUNDOFF),
+    };
+    macro_rules! steps {
+        ($($k:literal)*) => { $( if $k < N { e.step($k, row_max, row_err)?; } )* };
+    }
+    steps!(0 1 2 3 4 5 6 7 8);
+    certified_elimination_sign(e.det, e.base_product, e.relative, e.gamma, N, false)
+}
+
+/// The state of [`unpivoted_det_sign`] between its steps.
+struct UnpivotedElimination<const N: usize> {
+    m: [[f64; N]; N],
+    lu_sum: [f64; N],
+    det: f64,
+    base_product: f64,
+    relative: f64,
+    gamma: f64,
+}
+
+impl<const N: usize> UnpivotedElimination<N> {
+    /// Eliminates column `k` below the diagonal and adds row `k`'s share to the bound; `None` on a
+    /// zero pivot or a zero row.
+    #[inline(always)]
+    fn step(&mut self, k: usize, row_max: &[f64; N], row_err: &[f64; N]) -> Option<()> {
+        let pivot_values = self.m[k];
+        let pivot = pivot_values[k];
+        if pivot == 0.0 || row_max[k] == 0.0 {
             return None;
         }
+        self.det *= pivot;
+        let mut largest = 0.0f64;
+        for v in &pivot_values[k..] {
+            largest = larger(largest, v.abs());
+        }
+        let base = row_max[k] + row_err[k];
+        self.base_product *= base;
+        self.relative += (row_err[k] + self.gamma * (self.lu_sum[k] + largest)) / base;
+        for r in k + 1..N {
+            let factor = self.m[r][k] / pivot;
+            self.lu_sum[r] += factor.abs() * largest;
+            let row = &mut self.m[r];
+            for c in k + 1..N {
+                row[c] -= factor * pivot_values[c];
+            }
+        }
+        Some(())
     }
-    // Elimination on whole rows (the eliminated columns are zero in both rows, so this changes nothing
-    // there) keeps the inner loop fixed-length for the compiler. `lu_sum[i]` accumulates
-    // `Σ_k |l_ik| max_j |u_kj|` for the row now in position `i` (it moves with its row), the part of
-    // `|L| |U|` the bound needs, so the multipliers themselves are never stored.
+}
+
+/// [`filtered_det_sign`] by Gaussian elimination with partial pivoting, for orders 6 to 9.
+///
+/// Each row's share of the bound is final once the row becomes the pivot, so it is summed then and
+/// nothing but the matrix and the running `|L| |U|` sums moves with a row swap. Elimination runs on
+/// whole rows (the eliminated columns are zero in both rows up to rounding residue, so this changes
+/// nothing the bound uses) to keep the inner loop fixed-length for the compiler. `lu_sum[i]`
+/// accumulates `Σ_k |l_ik| max_j |u_kj|` for the row now in position `i`, the part of `|L| |U|` the
+/// bound needs, so the multipliers themselves are never stored. Not inlined: it is the rare path,
+/// and out of line it does not grow the callers' hot code.
+#[inline(never)]
+fn eliminated_det_sign<const N: usize>(
+    m: &mut [[f64; N]; N],
+    row_max: &[f64; N],
+    row_err: &[f64; N],
+) -> Option<Sign> {
+    let n = N as f64;
+    let gamma = (n * UNIT_ROUNDOFF) / (1.0 - n * UNIT_ROUNDOFF);
+    // Where each row of `m` came from, for its `row_max` and `row_err`.
+    let mut origin: [usize; N] = std::array::from_fn(|i| i);
     let mut lu_sum = [0.0f64; N];
-    let mut upper_max = [0.0f64; N];
     let mut negate = false;
+    let mut det = 1.0f64;
+    let mut base_product = 1.0f64;
+    let mut relative = 0.0f64;
     for k in 0..N {
         let mut pivot_row = k;
         let mut best = m[k][k].abs();
@@ -82,57 +170,86 @@ fn filtered_det_sign<const N: usize>(
             return None;
         }
         if pivot_row != k {
-            m.swap(k, pivot_row);
+            // Element by element, so the rows stay in registers.
+            for c in 0..N {
+                let t = m[k][c];
+                m[k][c] = m[pivot_row][c];
+                m[pivot_row][c] = t;
+            }
             lu_sum.swap(k, pivot_row);
-            row_max.swap(k, pivot_row);
-            row_err.swap(k, pivot_row);
+            origin.swap(k, pivot_row);
             negate = !negate;
         }
-        let pivot_row_values = m[k];
-        let pivot = pivot_row_values[k];
-        // Row k of U is final (left of the diagonal it holds only elimination residue).
-        let largest = pivot_row_values[k..]
-            .iter()
-            .fold(0.0f64, |a, v| larger(a, v.abs()));
-        upper_max[k] = largest;
+        let pivot_values = m[k];
+        let pivot = pivot_values[k];
+        det *= pivot;
+        // Row k of U is final; left of the diagonal it holds only elimination residue, which can only
+        // make this maximum (and so the bound) larger, and a fixed-length loop is cheaper.
+        let mut largest = 0.0f64;
+        for v in pivot_values {
+            largest = larger(largest, v.abs());
+        }
+        let o = origin[k];
+        let (max, err) = (row_max.get(o).copied()?, row_err.get(o).copied()?);
+        if max == 0.0 {
+            return None;
+        }
+        let base = max + err;
+        base_product *= base;
+        relative += (err + gamma * (lu_sum[k] + largest)) / base;
         for r in k + 1..N {
             let factor = m[r][k] / pivot;
             lu_sum[r] += factor.abs() * largest;
             let row = &mut m[r];
             for c in 0..N {
-                row[c] -= factor * pivot_row_values[c];
+                row[c] -= factor * pivot_values[c];
             }
         }
     }
-    let n = N as f64;
-    let gamma = (n * UNIT_ROUNDOFF) / (1.0 - n * UNIT_ROUNDOFF);
-    let mut det = 1.0f64;
-    for i in 0..N {
-        det *= m[i][i];
-    }
+    certified_elimination_sign(det, base_product, relative, gamma, N, negate)
+}
+
+/// The sign of an eliminated determinant `det` when the bound from its rows' product `base_product`
+/// and summed relative errors `relative` cannot flip it (see [`filtered_det_sign`]); `negate` for an
+/// odd number of row swaps.
+#[inline(always)]
+fn certified_elimination_sign(
+    det: f64,
+    base_product: f64,
+    relative: f64,
+    gamma: f64,
+    order: usize,
+    negate: bool,
+) -> Option<Sign> {
     if !det.is_finite() || det.abs() < 1e-280 {
         return None;
     }
     // prod(b_i + x_i) - prod b_i <= prod b_i * (sum x_i / b_i) * exp(sum x_i / b_i), and the exponential
     // is below 1.0011 while the sum stays under 1e-3 (past that the filter gives up).
-    let mut base_product = 1.0f64;
-    let mut relative = 0.0f64;
-    for i in 0..N {
-        let lu_row = lu_sum[i] + upper_max[i];
-        let base = row_max[i] + row_err[i];
-        base_product *= base;
-        relative += (row_err[i] + gamma * lu_row) / base;
-    }
     if relative > 1e-3 || !base_product.is_finite() {
         return None;
     }
-    let hadamard = n.powf(0.5 * n);
-    let bound = 1.0001 * (hadamard * base_product * relative * 1.0011 + gamma * det.abs()) + 1e-300;
+    let bound =
+        1.0001 * (hadamard(order) * base_product * relative * 1.0011 + gamma * det.abs()) + 1e-300;
     if det.abs() > bound {
         let sign = det.partial_cmp(&0.0).unwrap_or(Ordering::Equal);
         Some(if negate { sign.reverse() } else { sign })
     } else {
         None
+    }
+}
+
+/// `N^(N/2)`, the factor that turns a product of max-norms into Hadamard's bound, rounded up: a
+/// table, because `powf` in the predicates' hot path cost more than the rest of the bound.
+#[inline(always)]
+fn hadamard(n: usize) -> f64 {
+    // 6^3, 7^3.5 = 907.49..., 8^4, 9^4.5 = 19683.
+    match n {
+        6 => 216.0,
+        7 => 907.5,
+        8 => 4096.0,
+        9 => 19683.0,
+        _ => (n as f64).powf(0.5 * n as f64) * (1.0 + 1e-12),
     }
 }
 
@@ -226,20 +343,23 @@ pub(crate) fn orient(points: &[&[f64]]) -> Sign {
 #[inline]
 fn orient_filtered<const K: usize>(points: &[&[f64]]) -> Option<Sign> {
     let mut m = [[0.0f64; K]; K];
+    let mut max = [0.0f64; K];
     let mut err = [0.0f64; K];
-    let p0 = points[0];
+    // Fixed-length rows: no bounds check per coordinate.
+    let p0 = points.first()?.first_chunk::<K>()?;
     for j in 0..K {
-        let p = points[j + 1];
+        let p = points.get(j + 1)?.first_chunk::<K>()?;
         let mut largest = 0.0f64;
         for c in 0..K {
             let v = p[c] - p0[c];
             m[j][c] = v;
             largest = larger(largest, v.abs());
         }
+        max[j] = largest;
         err[j] = UNIT_ROUNDOFF * largest;
     }
     // Every entry a difference rounded once.
-    filtered_det_sign(&mut m, &mut err, relative_input_error(K, 0))
+    filtered_det_sign(&mut m, &max, &err, relative_input_error(K, 0))
 }
 
 /// Sign of the lifted determinant `det [y_i - q, |y_i - q|^2]_{i=0..k}`.
@@ -265,8 +385,12 @@ fn lifted(points: &[&[f64]], q: &[f64]) -> Sign {
 #[inline]
 fn lifted_filtered<const K: usize, const N: usize>(points: &[&[f64]], q: &[f64]) -> Option<Sign> {
     let mut m = [[0.0f64; N]; N];
+    let mut max = [0.0f64; N];
     let mut err = [0.0f64; N];
+    // Fixed-length rows: no bounds check per coordinate.
+    let q = q.first_chunk::<K>()?;
     for (i, y) in points.iter().enumerate().take(N) {
+        let y = y.first_chunk::<K>()?;
         let mut norm2 = 0.0;
         let mut largest = 0.0f64;
         for c in 0..K {
@@ -276,11 +400,12 @@ fn lifted_filtered<const K: usize, const N: usize>(points: &[&[f64]], q: &[f64])
             largest = larger(largest, v.abs());
         }
         m[i][K] = norm2;
+        max[i] = larger(largest, norm2);
         // Differences are rounded once (relative u); the sum of squares within (K + 4) u.
         err[i] = UNIT_ROUNDOFF * largest + (K as f64 + 4.0) * UNIT_ROUNDOFF * norm2;
     }
     // Differences rounded once; the lifted column within (K + 4) u, K + 3 more than once.
-    filtered_det_sign(&mut m, &mut err, relative_input_error(N, K + 3))
+    filtered_det_sign(&mut m, &max, &err, relative_input_error(N, K + 3))
 }
 
 /// The sign of a 4 × 4 determinant by its Laplace expansion along the top two rows: six products of
@@ -631,9 +756,20 @@ mod tests {
             (declined, decided)
         }
         let mut seed = 11u64;
-        for (declined, decided) in [trials::<3, 4>(&mut seed), trials::<4, 5>(&mut seed)] {
+        // Orders 4 and 5 are the Laplace expansions, which decide points 1e-12 off the sphere; 6 to 8
+        // the eliminations, whose Hadamard-type bound decides the clear cases (600 of the 3000) and
+        // some of those 1e-9 off.
+        for (declined, decided, at_least) in [
+            (trials::<3, 4>(&mut seed), 1500),
+            (trials::<4, 5>(&mut seed), 1500),
+            (trials::<5, 6>(&mut seed), 650),
+            (trials::<6, 7>(&mut seed), 650),
+            (trials::<7, 8>(&mut seed), 650),
+        ]
+        .map(|((declined, decided), at_least)| (declined, decided, at_least))
+        {
             assert!(declined > 300, "co-spherical cases go to exact arithmetic");
-            assert!(decided > 1500, "clear cases are decided in f64");
+            assert!(decided > at_least, "clear cases are decided in f64");
         }
     }
 
@@ -677,10 +813,67 @@ mod tests {
             (declined, decided)
         }
         let mut seed = 5u64;
-        for (declined, decided) in [trials::<4>(&mut seed), trials::<5>(&mut seed)] {
+        // Orders 4 and 5 are the Laplace expansions, 6 to 8 the eliminations.
+        for (declined, decided) in [
+            trials::<4>(&mut seed),
+            trials::<5>(&mut seed),
+            trials::<6>(&mut seed),
+            trials::<7>(&mut seed),
+            trials::<8>(&mut seed),
+        ] {
             assert!(declined > 300, "flat simplices go to exact arithmetic");
             assert!(decided > 800, "clear cases are decided in f64");
         }
+    }
+
+    #[test]
+    fn the_unpivoted_elimination_decides_clear_cases_and_leaves_zero_pivots_to_the_pivoted_one() {
+        // Random simplices in 6-D: the first try decides nearly all of them, with the exact sign.
+        let mut seed = 17u64;
+        let mut decided = 0;
+        for trial in 0..500 {
+            let points: Vec<[f64; 6]> = (0..7)
+                .map(|_| std::array::from_fn(|_| lcg(&mut seed)))
+                .collect();
+            let refs: Vec<&[f64]> = points.iter().map(|p| p.as_slice()).collect();
+            let (m, max, err) = difference_rows::<6>(&refs);
+            if let Some(sign) = unpivoted_det_sign(m, &max, &err) {
+                assert_eq!(sign, exact::orientation_sign(&refs), "trial {trial}");
+                decided += 1;
+            }
+        }
+        assert!(
+            decided > 490,
+            "random simplices need no pivoting: {decided} of 500"
+        );
+        // Points of a lattice: the first difference has a zero first coordinate, so elimination
+        // without row swaps meets a zero pivot; the pivoted elimination still decides, exactly.
+        let lattice: [[f64; 6]; 7] = [
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.5, 0.25, 0.0, 0.75],
+            [1.0, 0.0, 0.0, 0.5, 0.25, 0.0],
+            [0.0, 0.25, 1.0, 0.0, 0.5, 0.0],
+            [0.5, 0.0, 0.0, 1.0, 0.0, 0.25],
+            [0.0, 0.5, 0.25, 0.0, 1.0, 0.0],
+            [0.25, 0.0, 0.0, 0.0, 0.5, 1.0],
+        ];
+        let refs: Vec<&[f64]> = lattice.iter().map(|p| p.as_slice()).collect();
+        let (m, max, err) = difference_rows::<6>(&refs);
+        assert_eq!(m[0][0], 0.0);
+        assert_eq!(unpivoted_det_sign(m, &max, &err), None);
+        let exact = exact::orientation_sign(&refs);
+        assert_ne!(exact, Ordering::Equal);
+        assert_eq!(orient_filtered::<6>(&refs), Some(exact));
+    }
+
+    /// The difference rows of an orientation test with their max-norms and errors, as
+    /// [`orient_filtered`] builds them.
+    fn difference_rows<const K: usize>(points: &[&[f64]]) -> ([[f64; K]; K], [f64; K], [f64; K]) {
+        let m: [[f64; K]; K] =
+            std::array::from_fn(|j| std::array::from_fn(|c| points[j + 1][c] - points[0][c]));
+        let max = std::array::from_fn(|j| m[j].iter().fold(0.0f64, |a, v| a.max(v.abs())));
+        let err = std::array::from_fn(|j: usize| UNIT_ROUNDOFF * max[j]);
+        (m, max, err)
     }
 
     #[test]
