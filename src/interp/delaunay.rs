@@ -8,7 +8,7 @@
 //! co-spherical points come out split arbitrarily and are merged again by [`super::cells`].
 
 use super::exact::Sign;
-use super::predicates::{insphere_perturbed, orient};
+use super::predicates::{insphere_filtered, insphere_perturbed, orient};
 use std::cmp::Ordering;
 
 /// Marks the infinite vertex in a cell, and a missing neighbour in the output.
@@ -339,6 +339,12 @@ impl<'a, const W: usize> Builder<'a, W> {
 
     /// Whether the point `q` lies in the (perturbed) circumsphere of the finite cell `c`.
     fn finite_conflict(&self, c: u32, q: u32) -> bool {
+        let verts = &self.cells[c as usize].verts;
+        match insphere_filtered(self.points, verts, self.point(q)) {
+            Some(Ordering::Greater) => return true,
+            Some(Ordering::Less) => return false,
+            _ => {}
+        }
         let mut refs: [&[f64]; W] = [&[]; W];
         let mut ranks = [0u32; W];
         for (i, &v) in self.cells[c as usize].verts.iter().enumerate() {

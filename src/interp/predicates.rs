@@ -408,6 +408,45 @@ fn lifted_filtered<const K: usize, const N: usize>(points: &[&[f64]], q: &[f64])
     filtered_det_sign(&mut m, &max, &err, relative_input_error(N, K + 3))
 }
 
+/// Where `q` lies against the circumsphere of the positively oriented cell `cell` (`N` indices into
+/// `points`, `N - 1` coordinates each), like [`insphere_exact`], or `None` when the `f64` filter cannot
+/// tell.
+///
+/// The triangulation's hot path: it builds the lifted rows straight from the point array, without the
+/// slices and dispatch of [`insphere_exact`], and leaves exact arithmetic and ties to
+/// [`insphere_perturbed`].
+#[inline]
+pub(crate) fn insphere_filtered<const N: usize>(
+    points: &[f64],
+    cell: &[u32; N],
+    q: &[f64],
+) -> Option<Sign> {
+    let k = N - 1;
+    let q = q.get(..k)?;
+    let mut m = [[0.0f64; N]; N];
+    let mut max = [0.0f64; N];
+    let mut err = [0.0f64; N];
+    for (i, &v) in cell.iter().enumerate() {
+        let start = v as usize * k;
+        let y = points.get(start..start + k)?;
+        let mut norm2 = 0.0;
+        let mut largest = 0.0f64;
+        for c in 0..k {
+            let d = y[c] - q[c];
+            m[i][c] = d;
+            norm2 += d * d;
+            largest = larger(largest, d.abs());
+        }
+        m[i][k] = norm2;
+        max[i] = larger(largest, norm2);
+        // As in `lifted_filtered`.
+        err[i] = UNIT_ROUNDOFF * largest + (k as f64 + 4.0) * UNIT_ROUNDOFF * norm2;
+    }
+    let s = filtered_det_sign(&mut m, &max, &err, relative_input_error(N, k + 3))?;
+    // As in `insphere_exact`.
+    Some(if k % 2 == 1 { s.reverse() } else { s })
+}
+
 /// The sign of a 4 × 4 determinant by its Laplace expansion along the top two rows: six products of
 /// complementary 2 × 2 minors, straight-line code with no division, where elimination pivots one
 /// column after another with divisions on the critical path (the in-sphere test in 3-D, orientation
@@ -874,6 +913,77 @@ mod tests {
         let max = std::array::from_fn(|j| m[j].iter().fold(0.0f64, |a, v| a.max(v.abs())));
         let err = std::array::from_fn(|j: usize| UNIT_ROUNDOFF * max[j]);
         (m, max, err)
+    }
+
+    #[test]
+    fn the_flat_insphere_filter_gives_the_exact_sign_or_declines() {
+        // Random cells of 2 to 8 dimensions with their points in one flat array, a quarter of them on
+        // a coarse lattice: the filter agrees with `insphere_exact` whenever it decides. A corner of
+        // the unit cube against the cell of the origin and the unit vectors is an exact tie (all on
+        // the sphere about the cube's centre), which it must decline.
+        fn trials<const N: usize>(seed: &mut u64) -> (usize, usize) {
+            let k = N - 1;
+            let (mut decided, mut declined) = (0, 0);
+            for trial in 0..400 {
+                let lattice = trial % 4 == 0;
+                let coordinate = |seed: &mut u64| {
+                    if lattice {
+                        (lcg(seed) * 4.0).floor() * 0.5
+                    } else {
+                        lcg(seed)
+                    }
+                };
+                let points: Vec<f64> = (0..(N + 1) * k).map(|_| coordinate(seed)).collect();
+                let p = |i: usize| &points[i * k..(i + 1) * k];
+                let mut cell: [u32; N] = std::array::from_fn(|i| i as u32);
+                let mut refs: Vec<&[f64]> = (0..N).map(p).collect();
+                match orient(&refs) {
+                    Ordering::Equal => continue,
+                    Ordering::Less => {
+                        cell.swap(0, 1);
+                        refs.swap(0, 1);
+                    }
+                    Ordering::Greater => {}
+                }
+                let q = p(N);
+                let exact = insphere_exact(&refs, q);
+                match insphere_filtered(&points, &cell, q) {
+                    Some(sign) => {
+                        assert_eq!(sign, exact, "N = {N}, trial {trial}");
+                        decided += 1;
+                    }
+                    None => declined += 1,
+                }
+            }
+            let mut corner: Vec<f64> = vec![0.0; (N + 1) * k];
+            for i in 1..N {
+                corner[i * k + i - 1] = 1.0;
+            }
+            corner[N * k] = 1.0;
+            corner[N * k + 1] = 1.0;
+            let unit: [u32; N] = std::array::from_fn(|i| i as u32);
+            let refs: Vec<&[f64]> = (0..N).map(|i| &corner[i * k..(i + 1) * k]).collect();
+            assert_eq!(orient(&refs), Ordering::Greater);
+            assert_eq!(insphere_exact(&refs, &corner[N * k..]), Ordering::Equal);
+            assert_eq!(insphere_filtered(&corner, &unit, &corner[N * k..]), None);
+            (decided, declined)
+        }
+        let mut seed = 23u64;
+        for (decided, declined) in [
+            trials::<3>(&mut seed),
+            trials::<4>(&mut seed),
+            trials::<5>(&mut seed),
+            trials::<6>(&mut seed),
+            trials::<7>(&mut seed),
+            trials::<8>(&mut seed),
+            trials::<9>(&mut seed),
+        ] {
+            assert!(decided > 250, "random cells are decided in f64: {decided}");
+            assert!(
+                declined < 150,
+                "most lattice cells too: {declined} declined"
+            );
+        }
     }
 
     #[test]
