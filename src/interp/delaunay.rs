@@ -448,6 +448,10 @@ impl<'a, const W: usize> Builder<'a, W> {
         }
         let max_steps = 4 * self.alive.len() + 16;
         let qp = self.point(q);
+        // The finite cell the walk just left through a facet with `q` strictly beyond it: seen from
+        // this cell, `q` lies strictly on the inner side of that facet (both cells are positively
+        // oriented and lie on opposite sides of it), so its test would say `Greater` and is skipped.
+        let mut came_from = NONE;
         'walk: for _ in 0..max_steps {
             let cell = self.cells[c as usize];
             if let Some(slot) = cell.infinite_slot() {
@@ -455,12 +459,14 @@ impl<'a, const W: usize> Builder<'a, W> {
                     return Some(c);
                 }
                 c = cell.nbrs[slot];
+                came_from = NONE;
                 continue;
             }
             let offset = (self.next_random() % W as u64) as usize;
             for t in 0..W {
                 let i = (t + offset) % W;
-                if self.orient_with(c, i, qp) == Ordering::Less {
+                if cell.nbrs[i] != came_from && self.orient_with(c, i, qp) == Ordering::Less {
+                    came_from = c;
                     c = cell.nbrs[i];
                     continue 'walk;
                 }
