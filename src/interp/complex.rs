@@ -186,9 +186,20 @@ impl Complex {
             grid: StartGrid::default(),
             unique: Vec::new(),
         };
-        complex.unique = unique_bounds(&complex.coords, dim, &complex.affine);
-        complex.hull = complex.build_hull();
-        complex.grid = complex.build_grid();
+        // The start grid needs only the vertices and simplices: for a large complex it is built on a
+        // second core while this one bounds the unique landings and builds the hull.
+        let concurrently = parallel::threads_for(complex.len()) > 1;
+        let (grid, (unique, hull)) = parallel::join(
+            concurrently,
+            || complex.build_grid(),
+            || {
+                let unique = unique_bounds(&complex.coords, dim, &complex.affine);
+                (unique, complex.build_hull())
+            },
+        );
+        complex.unique = unique;
+        complex.hull = hull;
+        complex.grid = grid;
         complex
     }
 

@@ -47,9 +47,61 @@ where
     });
 }
 
+/// Runs `a` and `b`, on two threads when `concurrently` (and a second core exists), and returns both
+/// results; a panic in either is passed on as it was.
+///
+/// For independent steps of a large build that each take one core: the start grid beside the hull.
+pub(crate) fn join<A, B, RA, RB>(concurrently: bool, a: A, b: B) -> (RA, RB)
+where
+    A: FnOnce() -> RA + Send,
+    B: FnOnce() -> RB,
+    RA: Send,
+{
+    if !concurrently || threads_for(MIN_PARALLEL_ITEMS) <= 1 {
+        let ra = a();
+        return (ra, b());
+    }
+    std::thread::scope(|scope| {
+        let handle = scope.spawn(a);
+        let rb = b();
+        let ra = handle
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (ra, rb)
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn join_returns_both_results_either_way() {
+        for concurrently in [false, true] {
+            let data: Vec<u64> = (0..1000).collect();
+            let (sum, max) = join(
+                concurrently,
+                || data.iter().sum::<u64>(),
+                || data.iter().copied().max(),
+            );
+            assert_eq!(
+                (sum, max),
+                (499_500, Some(999)),
+                "concurrently: {concurrently}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_panic_on_the_second_thread_reaches_the_caller() {
+        let caught = std::panic::catch_unwind(|| {
+            join(true, || -> u32 { panic!("grid") }, || 1u32);
+        });
+        let message = caught
+            .err()
+            .and_then(|p| p.downcast_ref::<&str>().map(|s| s.to_string()));
+        assert_eq!(message.as_deref(), Some("grid"));
+    }
 
     #[test]
     fn every_item_is_filled_once_in_order() {
