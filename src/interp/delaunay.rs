@@ -8,7 +8,7 @@
 //! co-spherical points come out split arbitrarily and are merged again by [`super::cells`].
 
 use super::exact::Sign;
-use super::predicates::{insphere_filtered, insphere_perturbed, orient};
+use super::predicates::{insphere_filtered, insphere_filtered_pair, insphere_perturbed, orient};
 use std::cmp::Ordering;
 
 /// Marks the infinite vertex in a cell, and a missing neighbour in the output.
@@ -370,6 +370,46 @@ impl<'a, const W: usize> Builder<'a, W> {
         }
     }
 
+    /// The conflict tests of the untested finite cells among `nbrs` that the two-lane filter decides,
+    /// two cells at a time ([`insphere_filtered_pair`]); `None` for the rest, which the caller tests
+    /// one by one in slot order as before, so the cavity grows in the same order either way.
+    fn pair_conflicts(
+        &self,
+        nbrs: &[u32; W],
+        q: u32,
+        in_conflict: u32,
+        not_in_conflict: u32,
+    ) -> [Option<bool>; W] {
+        let mut known = [None; W];
+        if W < 6 {
+            return known;
+        }
+        let mut waiting: Option<usize> = None;
+        for (i, &n) in nbrs.iter().enumerate() {
+            let mark = self.mark[n as usize];
+            if mark == in_conflict || mark == not_in_conflict {
+                continue;
+            }
+            if self.cells[n as usize].infinite_slot().is_some() {
+                continue;
+            }
+            match waiting.take() {
+                None => waiting = Some(i),
+                Some(first) => {
+                    let pair = [
+                        &self.cells[nbrs[first] as usize].verts,
+                        &self.cells[n as usize].verts,
+                    ];
+                    let signs = insphere_filtered_pair(self.points, pair, self.point(q));
+                    for (slot, sign) in [first, i].into_iter().zip(signs) {
+                        known[slot] = sign.map(|s| s == Ordering::Greater);
+                    }
+                }
+            }
+        }
+        known
+    }
+
     fn start(&mut self, initial: &[u32]) -> Result<(), TriangulationError> {
         let k = Self::DIM;
         for c in 0..k {
@@ -499,12 +539,13 @@ impl<'a, const W: usize> Builder<'a, W> {
         self.mark[start as usize] = in_conflict;
         while let Some(c) = self.stack.pop() {
             let nbrs = self.cells[c as usize].nbrs;
+            let known = self.pair_conflicts(&nbrs, q, in_conflict, not_in_conflict);
             for (i, &n) in nbrs.iter().enumerate() {
                 let mark = self.mark[n as usize];
                 if mark == in_conflict {
                     continue;
                 }
-                if mark != not_in_conflict && self.conflict(n, q) {
+                if mark != not_in_conflict && known[i].unwrap_or_else(|| self.conflict(n, q)) {
                     self.mark[n as usize] = in_conflict;
                     self.stack.push(n);
                     self.conflicts.push(n);

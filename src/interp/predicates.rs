@@ -447,6 +447,139 @@ pub(crate) fn insphere_filtered<const N: usize>(
     Some(if k % 2 == 1 { s.reverse() } else { s })
 }
 
+/// [`insphere_filtered`] for two cells against the same point at once, one cell per lane of a pair of
+/// `f64`s, for the orders that eliminate (`N` of 6 to 9; smaller orders test one cell after the
+/// other).
+///
+/// Each lane does the arithmetic of [`unpivoted_det_sign`] with its bound, and the compiler turns a
+/// pair of lane operations into one SSE2 instruction, so two tests cost little more than one. A zero
+/// pivot in either lane stops both; a lane that is `None` is for the caller to test alone, where the
+/// pivoted elimination and exact arithmetic are.
+#[inline]
+pub(crate) fn insphere_filtered_pair<const N: usize>(
+    points: &[f64],
+    cells: [&[u32; N]; 2],
+    q: &[f64],
+) -> [Option<Sign>; 2] {
+    if N < 6 {
+        return cells.map(|cell| insphere_filtered(points, cell, q));
+    }
+    lifted_pair_sign(points, cells, q).unwrap_or([None, None])
+}
+
+/// The body of [`insphere_filtered_pair`]; `None` where a point is missing or a pivot is zero.
+#[inline(always)]
+fn lifted_pair_sign<const N: usize>(
+    points: &[f64],
+    cells: [&[u32; N]; 2],
+    q: &[f64],
+) -> Option<[Option<Sign>; 2]> {
+    let k = N - 1;
+    let q = q.get(..k)?;
+    let mut e = PairElimination {
+        m: [[[0.0f64; 2]; N]; N],
+        max: [[0.0f64; 2]; N],
+        err: [[0.0f64; 2]; N],
+        lu_sum: [[0.0f64; 2]; N],
+        det: [1.0; 2],
+        base_product: [1.0; 2],
+        relative: [0.0; 2],
+        gamma: (N as f64 * UNIT_ROUNDOFF) / (1.0 - N as f64 * UNIT_ROUNDOFF),
+    };
+    for i in 0..N {
+        let start = [cells[0][i] as usize * k, cells[1][i] as usize * k];
+        let y = [
+            points.get(start[0]..start[0] + k)?,
+            points.get(start[1]..start[1] + k)?,
+        ];
+        let mut norm2 = [0.0f64; 2];
+        let mut largest = [0.0f64; 2];
+        for c in 0..k {
+            let d = [y[0][c] - q[c], y[1][c] - q[c]];
+            e.m[i][c] = d;
+            norm2 = [norm2[0] + d[0] * d[0], norm2[1] + d[1] * d[1]];
+            largest = [
+                larger(largest[0], d[0].abs()),
+                larger(largest[1], d[1].abs()),
+            ];
+        }
+        e.m[i][k] = norm2;
+        for l in 0..2 {
+            e.max[i][l] = larger(largest[l], norm2[l]);
+            // As in `lifted_filtered`.
+            e.err[i][l] = UNIT_ROUNDOFF * largest[l] + (k as f64 + 4.0) * UNIT_ROUNDOFF * norm2[l];
+        }
+    }
+    macro_rules! steps {
+        ($($k:literal)*) => { $( if $k < N { e.step($k)?; } )* };
+    }
+    steps!(0 1 2 3 4 5 6 7 8);
+    Some(std::array::from_fn(|l| {
+        let s = certified_elimination_sign(
+            e.det[l],
+            e.base_product[l],
+            e.relative[l],
+            e.gamma,
+            N,
+            false,
+        )?;
+        // As in `insphere_exact`.
+        Some(if k % 2 == 1 { s.reverse() } else { s })
+    }))
+}
+
+/// Two [`UnpivotedElimination`]s side by side, lane `l` of every pair belonging to matrix `l`.
+struct PairElimination<const N: usize> {
+    m: [[[f64; 2]; N]; N],
+    max: [[f64; 2]; N],
+    err: [[f64; 2]; N],
+    lu_sum: [[f64; 2]; N],
+    det: [f64; 2],
+    base_product: [f64; 2],
+    relative: [f64; 2],
+    gamma: f64,
+}
+
+impl<const N: usize> PairElimination<N> {
+    /// [`UnpivotedElimination::step`] in both lanes; `None` on a zero pivot or zero row in either.
+    #[inline(always)]
+    fn step(&mut self, k: usize) -> Option<()> {
+        let pivot_values = self.m[k];
+        let pivot = pivot_values[k];
+        let (max, err) = (self.max[k], self.err[k]);
+        if pivot[0] == 0.0 || pivot[1] == 0.0 || max[0] == 0.0 || max[1] == 0.0 {
+            return None;
+        }
+        let mut largest = [0.0f64; 2];
+        for v in &pivot_values[k..] {
+            largest = [
+                larger(largest[0], v[0].abs()),
+                larger(largest[1], v[1].abs()),
+            ];
+        }
+        for l in 0..2 {
+            self.det[l] *= pivot[l];
+            let base = max[l] + err[l];
+            self.base_product[l] *= base;
+            self.relative[l] += (err[l] + self.gamma * (self.lu_sum[k][l] + largest[l])) / base;
+        }
+        for r in k + 1..N {
+            let factor = [self.m[r][k][0] / pivot[0], self.m[r][k][1] / pivot[1]];
+            let sum = self.lu_sum[r];
+            self.lu_sum[r] = [
+                sum[0] + factor[0].abs() * largest[0],
+                sum[1] + factor[1].abs() * largest[1],
+            ];
+            let row = &mut self.m[r];
+            for c in k + 1..N {
+                let (a, b) = (row[c], pivot_values[c]);
+                row[c] = [a[0] - factor[0] * b[0], a[1] - factor[1] * b[1]];
+            }
+        }
+        Some(())
+    }
+}
+
 /// The sign of a 4 × 4 determinant by its Laplace expansion along the top two rows: six products of
 /// complementary 2 × 2 minors, straight-line code with no division, where elimination pivots one
 /// column after another with divisions on the critical path (the in-sphere test in 3-D, orientation
@@ -984,6 +1117,83 @@ mod tests {
                 "most lattice cells too: {declined} declined"
             );
         }
+    }
+
+    #[test]
+    fn the_two_lane_insphere_filter_gives_each_cell_its_exact_sign_or_declines() {
+        // Pairs of random cells, a third of them on a coarse lattice (zero pivots, ties), against the
+        // same point in 2 to 8 dimensions: every decided lane is the exact sign of its own cell, and
+        // random cells are decided.
+        fn trials<const N: usize>(seed: &mut u64) -> usize {
+            let k = N - 1;
+            let mut decided = 0;
+            for trial in 0..300 {
+                let lattice = trial % 3 == 0;
+                let points: Vec<f64> = (0..(2 * N + 1) * k)
+                    .map(|_| {
+                        let x = lcg(seed);
+                        if lattice { (x * 3.0).floor() * 0.5 } else { x }
+                    })
+                    .collect();
+                let p = |i: usize| &points[i * k..(i + 1) * k];
+                let mut cells: [[u32; N]; 2] =
+                    std::array::from_fn(|l| std::array::from_fn(|i| (l * N + i) as u32));
+                let mut flat = false;
+                for cell in &mut cells {
+                    let refs: Vec<&[f64]> = cell.iter().map(|&v| p(v as usize)).collect();
+                    match orient(&refs) {
+                        Ordering::Equal => flat = true,
+                        Ordering::Less => cell.swap(0, 1),
+                        Ordering::Greater => {}
+                    }
+                }
+                if flat {
+                    continue;
+                }
+                let q = p(2 * N);
+                let signs = insphere_filtered_pair(&points, [&cells[0], &cells[1]], q);
+                for (cell, sign) in cells.iter().zip(signs) {
+                    let refs: Vec<&[f64]> = cell.iter().map(|&v| p(v as usize)).collect();
+                    if let Some(sign) = sign {
+                        assert_eq!(sign, insphere_exact(&refs, q), "N = {N}, trial {trial}");
+                        if !lattice {
+                            decided += 1;
+                        }
+                    }
+                }
+            }
+            decided
+        }
+        let mut seed = 29u64;
+        for decided in [
+            trials::<3>(&mut seed),
+            trials::<4>(&mut seed),
+            trials::<5>(&mut seed),
+            trials::<6>(&mut seed),
+            trials::<7>(&mut seed),
+            trials::<8>(&mut seed),
+            trials::<9>(&mut seed),
+        ] {
+            assert!(decided > 350, "random cells are decided: {decided} of 400");
+        }
+        // A zero pivot in one lane leaves both to the single test; the other lane is not guessed.
+        let k = 5;
+        let mut points = vec![0.0; 13 * k];
+        for i in 1..6 {
+            points[i * k + i - 1] = 1.0; // cell 0: the origin and the unit vectors
+        }
+        for (i, x) in (6..12).zip([0.3, 0.1, 0.7, 0.2, 0.9, 0.4]) {
+            for c in 0..k {
+                points[i * k + c] = (x * (c + 2) as f64).fract();
+            }
+        }
+        points[12 * k..].copy_from_slice(&[0.0, 0.5, 0.5, 0.5, 0.5]);
+        let first: [u32; 6] = [0, 1, 2, 3, 4, 5];
+        let second: [u32; 6] = [6, 7, 8, 9, 10, 11];
+        assert_eq!(
+            insphere_filtered_pair(&points, [&first, &second], &points[12 * k..]),
+            [None, None]
+        );
     }
 
     #[test]
