@@ -581,11 +581,12 @@ impl<'a, const W: usize> Builder<'a, W> {
                 if m == i || self.cells[new as usize].nbrs[m] != NONE {
                     continue;
                 }
-                let old = self.cells[c as usize];
+                // By reference, not copied: the loop only reads cells until it links the pair.
+                let old = &self.cells[c as usize];
                 let (mut cur, mut e, mut f) = (c, old.verts[m], old.verts[i]);
                 let mut steps = 0;
                 loop {
-                    let cell = self.cells[cur as usize];
+                    let cell = &self.cells[cur as usize];
                     let slot_e = cell.slot_of(e)?;
                     let next = cell.nbrs[slot_e];
                     if self.mark[next as usize] != in_conflict {
@@ -595,8 +596,8 @@ impl<'a, const W: usize> Builder<'a, W> {
                         self.cells[other as usize].nbrs[slot_f] = new;
                         break;
                     }
-                    let back = self.cells[next as usize].slot_towards(cur)?;
-                    let g = self.cells[next as usize].verts[back];
+                    let next_cell = &self.cells[next as usize];
+                    let g = next_cell.verts[next_cell.slot_towards(cur)?];
                     (cur, e, f) = (next, f, g);
                     steps += 1;
                     if steps > self.alive.len() {
