@@ -93,22 +93,40 @@ pub(crate) fn symmetric_subdivision(
 /// Circumspheres of the simplices from their barycentric maps: `k` center coordinates, the squared
 /// radius, and 1 or 0 for whether the map is well-conditioned enough to trust (stride `k + 2`).
 fn circumspheres(tri: &Triangulation, points: &[f64], affine: &[f64]) -> Vec<f64> {
-    let k = tri.dim;
-    let stride = k + k * k;
-    let mut spheres = vec![0.0; tri.len() * (k + 2)];
-    parallel::fill_chunks(&mut spheres, k + 2, |first, share| {
-        let mut r = [0.0f64; MAX_ORDER];
-        for (i, out) in share.chunks_exact_mut(k + 2).enumerate() {
+    match tri.dim {
+        1 => circumspheres_k::<1>(tri, points, affine),
+        2 => circumspheres_k::<2>(tri, points, affine),
+        3 => circumspheres_k::<3>(tri, points, affine),
+        4 => circumspheres_k::<4>(tri, points, affine),
+        5 => circumspheres_k::<5>(tri, points, affine),
+        6 => circumspheres_k::<6>(tri, points, affine),
+        7 => circumspheres_k::<7>(tri, points, affine),
+        _ => circumspheres_k::<8>(tri, points, affine),
+    }
+}
+
+/// [`circumspheres`] in `K` dimensions: constant loop bounds, the same operations in the same order
+/// as a loop over the dimension would do (so the same bits).
+fn circumspheres_k<const K: usize>(
+    tri: &Triangulation,
+    points: &[f64],
+    affine: &[f64],
+) -> Vec<f64> {
+    let stride = K + K * K;
+    let mut spheres = vec![0.0; tri.len() * (K + 2)];
+    parallel::fill_chunks(&mut spheres, K + 2, |first, share| {
+        let mut r = [0.0f64; K];
+        for (i, out) in share.chunks_exact_mut(K + 2).enumerate() {
             let s = first + i;
             let block = &affine[s * stride..(s + 1) * stride];
-            let (origin, inv) = block.split_at(k);
+            let (origin, inv) = block.split_at(K);
             let v = tri.simplex(s);
             // 2 E^T x = r with r_j = |v_j - v_0|^2, so x = E^-T r / 2.
             let mut edge_max = 0.0f64;
-            for j in 1..=k {
-                let p = &points[v[j] as usize * k..(v[j] as usize + 1) * k];
+            for j in 1..=K {
+                let p = &points[v[j] as usize * K..(v[j] as usize + 1) * K];
                 let mut norm2 = 0.0;
-                for c in 0..k {
+                for c in 0..K {
                     let e = p[c] - origin[c];
                     norm2 += e * e;
                     edge_max = edge_max.max(e.abs());
@@ -116,15 +134,15 @@ fn circumspheres(tri: &Triangulation, points: &[f64], affine: &[f64]) -> Vec<f64
                 r[j - 1] = norm2;
             }
             let mut r2 = 0.0;
-            for c in 0..k {
-                let x: f64 = (0..k).map(|j| inv[j * k + c] * r[j]).sum::<f64>() * 0.5;
+            for c in 0..K {
+                let x: f64 = (0..K).map(|j| inv[j * K + c] * r[j]).sum::<f64>() * 0.5;
                 out[c] = origin[c] + x;
                 r2 += x * x;
             }
-            out[k] = r2;
+            out[K] = r2;
             let inv_max = inv.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let condition = edge_max * inv_max * k as f64;
-            out[k + 1] = if condition.is_finite() && condition < 1e6 && r2 > 0.0 {
+            let condition = edge_max * inv_max * K as f64;
+            out[K + 1] = if condition.is_finite() && condition < 1e6 && r2 > 0.0 {
                 1.0
             } else {
                 0.0
