@@ -20,6 +20,56 @@ const COSPHERICAL_TOLERANCE: f64 = 1e-10;
 /// Relative distance below which a point counts as lying in an affine hull.
 const FLAT_TOLERANCE: f64 = 1e-9;
 
+/// Sorted lists of sample ids, one per Delaunay cell, in one array: a `Vec` per cell cost an
+/// allocation (and a free) per simplex of every build.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub(crate) struct CellList {
+    /// Where each cell starts in `members`, and one past the last cell's end.
+    offsets: Vec<u32>,
+    members: Vec<u32>,
+}
+
+impl CellList {
+    /// An empty list with room for `cells` cells of `members` ids in all.
+    pub fn with_capacity(cells: usize, members: usize) -> Self {
+        let mut offsets = Vec::with_capacity(cells + 1);
+        offsets.push(0);
+        Self {
+            offsets,
+            members: Vec::with_capacity(members),
+        }
+    }
+
+    /// Appends a cell of the ids `ids`, sorted and without repeats.
+    pub fn push_sorted(&mut self, ids: impl IntoIterator<Item = u32>) {
+        let start = self.members.len();
+        self.members.extend(ids);
+        let cell = &mut self.members[start..];
+        cell.sort_unstable();
+        let mut kept = 0;
+        for i in 0..cell.len() {
+            if i == 0 || cell[i] != cell[kept - 1] {
+                cell[kept] = cell[i];
+                kept += 1;
+            }
+        }
+        self.members.truncate(start + kept);
+        self.offsets.push(self.members.len() as u32);
+    }
+
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    /// The cells in order.
+    pub fn iter(&self) -> impl Iterator<Item = &[u32]> {
+        self.offsets
+            .windows(2)
+            .map(|w| &self.members[w[0] as usize..w[1] as usize])
+    }
+}
+
 /// The symmetric simplicial subdivision, before its geometry is precomputed.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Subdivision {
@@ -28,7 +78,7 @@ pub(crate) struct Subdivision {
     /// For each virtual vertex (id `samples + i`), the samples whose centroid it is.
     pub virtual_members: Vec<Vec<u32>>,
     /// The Delaunay cells: the sample ids of each cell (simplicial or not), sorted.
-    pub cells: Vec<Vec<u32>>,
+    pub cells: CellList,
     /// Cell index of each simplex of `simplices`.
     pub cell_of_simplex: Vec<u32>,
 }
@@ -57,15 +107,14 @@ pub(crate) fn symmetric_subdivision(
     let mut out = Subdivision::default();
     out.simplices.reserve(tri.simplices.len());
     out.cell_of_simplex.reserve(tri.len());
-    out.cells.reserve(groups.offsets.len() - 1);
+    out.cells = CellList::with_capacity(groups.offsets.len() - 1, tri.simplices.len());
     for group in groups.iter() {
         let cell_id = out.cells.len() as u32;
-        let mut cell_vertices: Vec<u32> = group
-            .iter()
-            .flat_map(|&s| tri.simplex(s as usize).iter().copied())
-            .collect();
-        cell_vertices.sort_unstable();
-        cell_vertices.dedup();
+        out.cells.push_sorted(
+            group
+                .iter()
+                .flat_map(|&s| tri.simplex(s as usize).iter().copied()),
+        );
         if group.len() == 1 {
             out.simplices
                 .extend_from_slice(tri.simplex(group[0] as usize));
@@ -84,7 +133,6 @@ pub(crate) fn symmetric_subdivision(
                 out.cell_of_simplex.push(cell_id);
             }
         }
-        out.cells.push(cell_vertices);
     }
     out.virtual_members = splitter.virtual_members;
     out
@@ -478,6 +526,21 @@ impl Splitter<'_> {
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_cell_list_keeps_each_cell_sorted_without_repeats_in_order() {
+        let mut cells = CellList::with_capacity(3, 8);
+        assert_eq!(cells.len(), 0);
+        assert_eq!(cells.iter().count(), 0);
+        cells.push_sorted([5, 1, 3]);
+        cells.push_sorted([2, 9, 2, 7, 9, 2]);
+        cells.push_sorted([]);
+        cells.push_sorted([4]);
+        assert_eq!(cells.len(), 4);
+        let listed: Vec<&[u32]> = cells.iter().collect();
+        assert_eq!(listed, vec![&[1, 3, 5][..], &[2, 7, 9], &[], &[4]]);
+        assert_eq!(CellList::default().len(), 0);
+    }
     use crate::interp::delaunay::{lexicographic_priority, triangulate};
 
     fn subdivide(points: &[f64], dim: usize) -> Subdivision {
@@ -491,7 +554,10 @@ mod tests {
     fn a_square_is_one_cell_coned_from_its_center() {
         let pts = [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0];
         let sub = subdivide(&pts, 2);
-        assert_eq!(sub.cells, vec![vec![0, 1, 2, 3]]);
+        assert_eq!(
+            sub.cells.iter().collect::<Vec<_>>(),
+            vec![&[0, 1, 2, 3][..]]
+        );
         assert_eq!(sub.virtual_members, vec![vec![0, 1, 2, 3]]);
         assert_eq!(
             sub.simplices.len() / 3,

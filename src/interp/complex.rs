@@ -1,7 +1,7 @@
 //! The simplicial complex that queries run on: vertices (samples and virtual centroids), simplices
 //! with their precomputed barycentric maps, adjacency, and the hull boundary.
 
-use super::cells::{Subdivision, determinant};
+use super::cells::{CellList, Subdivision, determinant};
 use super::delaunay::{NONE, Triangulation};
 use super::grid::StartGrid;
 use super::locate::MAX_DIM;
@@ -29,7 +29,7 @@ pub(crate) struct Complex {
     /// Delaunay cell (index into `cells`) of each simplex.
     pub cell_of_simplex: Vec<u32>,
     /// Sample ids of each Delaunay cell.
-    pub cells: Vec<Vec<u32>>,
+    pub cells: CellList,
     /// The hull boundary.
     pub hull: Hull,
     /// Whether co-spherical cells were split symmetrically (false only if that split failed).
@@ -66,14 +66,12 @@ pub(crate) struct Hull {
 }
 
 /// Each simplex of `tri` as a cell: its vertex ids, sorted.
-fn sorted_simplices(tri: &Triangulation) -> Vec<Vec<u32>> {
-    (0..tri.len())
-        .map(|s| {
-            let mut c = tri.simplex(s).to_vec();
-            c.sort_unstable();
-            c
-        })
-        .collect()
+fn sorted_simplices(tri: &Triangulation) -> CellList {
+    let mut cells = CellList::with_capacity(tri.len(), tri.simplices.len());
+    for s in 0..tri.len() {
+        cells.push_sorted(tri.simplex(s).iter().copied());
+    }
+    cells
 }
 
 /// Why the symmetric subdivision was rejected (the plain triangulation is used instead).
@@ -166,7 +164,7 @@ impl Complex {
         simplices: Vec<u32>,
         neighbors: Vec<u32>,
         cell_of_simplex: Vec<u32>,
-        cells: Vec<Vec<u32>>,
+        cells: CellList,
         symmetric: bool,
         affine: Option<Vec<f64>>,
     ) -> Self {
