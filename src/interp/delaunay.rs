@@ -8,7 +8,9 @@
 //! co-spherical points come out split arbitrarily and are merged again by [`super::cells`].
 
 use super::exact::Sign;
-use super::predicates::{insphere_filtered, insphere_filtered_pair, insphere_perturbed, orient};
+use super::predicates::{
+    insphere_filtered, insphere_filtered_pair, insphere_perturbed, orient, orient_replaced_pair,
+};
 use std::cmp::Ordering;
 
 /// Marks the infinite vertex in a cell, and a missing neighbour in the output.
@@ -62,14 +64,14 @@ pub(crate) fn triangulate(
     let initial = initial_simplex(points, dim).ok_or(TriangulationError::Flat)?;
     let order = brio_order(points, dim);
     match dim {
-        1 => Builder::<2>::new(points, priority).run(&initial, &order),
-        2 => Builder::<3>::new(points, priority).run(&initial, &order),
-        3 => Builder::<4>::new(points, priority).run(&initial, &order),
-        4 => Builder::<5>::new(points, priority).run(&initial, &order),
-        5 => Builder::<6>::new(points, priority).run(&initial, &order),
-        6 => Builder::<7>::new(points, priority).run(&initial, &order),
-        7 => Builder::<8>::new(points, priority).run(&initial, &order),
-        8 => Builder::<9>::new(points, priority).run(&initial, &order),
+        1 => Builder::<1, 2>::new(points, priority).run(&initial, &order),
+        2 => Builder::<2, 3>::new(points, priority).run(&initial, &order),
+        3 => Builder::<3, 4>::new(points, priority).run(&initial, &order),
+        4 => Builder::<4, 5>::new(points, priority).run(&initial, &order),
+        5 => Builder::<5, 6>::new(points, priority).run(&initial, &order),
+        6 => Builder::<6, 7>::new(points, priority).run(&initial, &order),
+        7 => Builder::<7, 8>::new(points, priority).run(&initial, &order),
+        8 => Builder::<8, 9>::new(points, priority).run(&initial, &order),
         _ => Err(TriangulationError::Internal("dimension out of range")),
     }
 }
@@ -243,8 +245,9 @@ impl<const W: usize> Cell<W> {
     }
 }
 
-/// The triangulation under construction, for cells of width `W = dim + 1`.
-struct Builder<'a, const W: usize> {
+/// The triangulation under construction, in `K = dim` dimensions with cells of width `W = K + 1`
+/// (both, because the two-lane orientation test works on `K × K` matrices).
+struct Builder<'a, const K: usize, const W: usize> {
     points: &'a [f64],
     priority: &'a [u32],
     cells: Vec<Cell<W>>,
@@ -264,8 +267,11 @@ struct Builder<'a, const W: usize> {
     created: Vec<(u32, u32, u32)>,
 }
 
-impl<'a, const W: usize> Builder<'a, W> {
-    const DIM: usize = W - 1;
+impl<'a, const K: usize, const W: usize> Builder<'a, K, W> {
+    const DIM: usize = {
+        assert!(K + 1 == W, "a cell has one vertex more than the dimension");
+        K
+    };
 
     fn new(points: &'a [f64], priority: &'a [u32]) -> Self {
         Self {
@@ -370,9 +376,10 @@ impl<'a, const W: usize> Builder<'a, W> {
         }
     }
 
-    /// The conflict tests of the untested finite cells among `nbrs` that the two-lane filter decides,
-    /// two cells at a time ([`insphere_filtered_pair`]); `None` for the rest, which the caller tests
-    /// one by one in slot order as before, so the cavity grows in the same order either way.
+    /// The conflict tests of the untested cells among `nbrs` that the two-lane filters decide, two
+    /// finite cells ([`insphere_filtered_pair`]) or two ghost cells ([`orient_replaced_pair`]) at a
+    /// time; `None` for the rest, which the caller tests one by one in slot order as before, so the
+    /// cavity grows in the same order either way.
     fn pair_conflicts(
         &self,
         nbrs: &[u32; W],
@@ -384,27 +391,47 @@ impl<'a, const W: usize> Builder<'a, W> {
         if W < 6 {
             return known;
         }
-        let mut waiting: Option<usize> = None;
+        // The finite cells waiting for a partner in the in-sphere test, the ghost cells in the
+        // orientation test (their conflict: `q` strictly beyond their hull facet).
+        let (mut finite, mut ghost): (Option<usize>, Option<(usize, usize)>) = (None, None);
+        let qp = self.point(q);
         for (i, &n) in nbrs.iter().enumerate() {
             let mark = self.mark[n as usize];
             if mark == in_conflict || mark == not_in_conflict {
                 continue;
             }
-            if self.cells[n as usize].infinite_slot().is_some() {
-                continue;
-            }
-            match waiting.take() {
-                None => waiting = Some(i),
-                Some(first) => {
-                    let pair = [
-                        &self.cells[nbrs[first] as usize].verts,
-                        &self.cells[n as usize].verts,
-                    ];
-                    let signs = insphere_filtered_pair(self.points, pair, self.point(q));
-                    for (slot, sign) in [first, i].into_iter().zip(signs) {
-                        known[slot] = sign.map(|s| s == Ordering::Greater);
+            let cell = &self.cells[n as usize];
+            match cell.infinite_slot() {
+                None => match finite.take() {
+                    None => finite = Some(i),
+                    Some(first) => {
+                        let pair = [&self.cells[nbrs[first] as usize].verts, &cell.verts];
+                        let signs = insphere_filtered_pair(self.points, pair, qp);
+                        for (slot, sign) in [first, i].into_iter().zip(signs) {
+                            known[slot] = sign.map(|s| s == Ordering::Greater);
+                        }
                     }
-                }
+                },
+                Some(infinite) => match ghost.take() {
+                    None => ghost = Some((i, infinite)),
+                    Some((first, first_infinite)) => {
+                        let pair = [&self.cells[nbrs[first] as usize].verts, &cell.verts];
+                        let signs = orient_replaced_pair::<K, W>(
+                            self.points,
+                            pair,
+                            [first_infinite, infinite],
+                            qp,
+                        );
+                        // `Equal` (on the facet's hyperplane) is left to `conflict`.
+                        for (slot, sign) in [first, i].into_iter().zip(signs) {
+                            known[slot] = match sign {
+                                Some(Ordering::Greater) => Some(true),
+                                Some(Ordering::Less) => Some(false),
+                                _ => None,
+                            };
+                        }
+                    }
+                },
             }
         }
         known

@@ -528,6 +528,82 @@ fn lifted_pair_sign<const N: usize>(
     }))
 }
 
+/// The orientations of two cells (`W = K + 1` indices into `points`, `K` coordinates each), the
+/// point in slot `slots[l]` of cell `l` replaced by `x`, like [`orient`], one cell per lane as in
+/// [`insphere_filtered_pair`]; `None` for a lane the unpivoted elimination cannot decide (for `K`
+/// below 6, both lanes: the smaller orders have their own expansions in [`orient`]).
+#[inline]
+pub(crate) fn orient_replaced_pair<const K: usize, const W: usize>(
+    points: &[f64],
+    cells: [&[u32; W]; 2],
+    slots: [usize; 2],
+    x: &[f64],
+) -> [Option<Sign>; 2] {
+    if K < 6 {
+        return [None, None];
+    }
+    orient_pair_sign::<K, W>(points, cells, slots, x).unwrap_or([None, None])
+}
+
+/// The body of [`orient_replaced_pair`]; `None` where a point is missing or a pivot is zero.
+#[inline(always)]
+fn orient_pair_sign<const K: usize, const W: usize>(
+    points: &[f64],
+    cells: [&[u32; W]; 2],
+    slots: [usize; 2],
+    x: &[f64],
+) -> Option<[Option<Sign>; 2]> {
+    let x = x.first_chunk::<K>()?;
+    let point = |l: usize, i: usize| -> Option<&[f64; K]> {
+        if i == slots[l] {
+            Some(x)
+        } else {
+            let start = *cells[l].get(i)? as usize * K;
+            points.get(start..start + K)?.first_chunk::<K>()
+        }
+    };
+    let origin = [point(0, 0)?, point(1, 0)?];
+    let mut e = PairElimination {
+        m: [[[0.0f64; 2]; K]; K],
+        max: [[0.0f64; 2]; K],
+        err: [[0.0f64; 2]; K],
+        lu_sum: [[0.0f64; 2]; K],
+        det: [1.0; 2],
+        base_product: [1.0; 2],
+        relative: [0.0; 2],
+        gamma: (K as f64 * UNIT_ROUNDOFF) / (1.0 - K as f64 * UNIT_ROUNDOFF),
+    };
+    for j in 0..K {
+        let p = [point(0, j + 1)?, point(1, j + 1)?];
+        let mut largest = [0.0f64; 2];
+        for c in 0..K {
+            let d = [p[0][c] - origin[0][c], p[1][c] - origin[1][c]];
+            e.m[j][c] = d;
+            largest = [
+                larger(largest[0], d[0].abs()),
+                larger(largest[1], d[1].abs()),
+            ];
+        }
+        // As in `orient_filtered`: every entry a difference rounded once.
+        e.max[j] = largest;
+        e.err[j] = [UNIT_ROUNDOFF * largest[0], UNIT_ROUNDOFF * largest[1]];
+    }
+    macro_rules! steps {
+        ($($k:literal)*) => { $( if $k < K { e.step($k)?; } )* };
+    }
+    steps!(0 1 2 3 4 5 6 7 8);
+    Some(std::array::from_fn(|l| {
+        certified_elimination_sign(
+            e.det[l],
+            e.base_product[l],
+            e.relative[l],
+            e.gamma,
+            K,
+            false,
+        )
+    }))
+}
+
 /// Two [`UnpivotedElimination`]s side by side, lane `l` of every pair belonging to matrix `l`.
 struct PairElimination<const N: usize> {
     m: [[[f64; 2]; N]; N],
@@ -1192,6 +1268,67 @@ mod tests {
         let second: [u32; 6] = [6, 7, 8, 9, 10, 11];
         assert_eq!(
             insphere_filtered_pair(&points, [&first, &second], &points[12 * k..]),
+            [None, None]
+        );
+    }
+
+    #[test]
+    fn the_two_lane_orientation_gives_each_cell_its_exact_sign_or_declines() {
+        // Two cells of random points in 6 to 8 dimensions, a different slot of each replaced by the
+        // same point (a ghost cell's conflict test), some on a coarse lattice: every decided lane is
+        // the exact orientation of its own points.
+        fn trials<const K: usize, const W: usize>(seed: &mut u64) -> usize {
+            let mut decided = 0;
+            for trial in 0..300 {
+                let lattice = trial % 3 == 0;
+                let points: Vec<f64> = (0..(2 * W + 1) * K)
+                    .map(|_| {
+                        let x = lcg(seed);
+                        if lattice { (x * 3.0).floor() * 0.5 } else { x }
+                    })
+                    .collect();
+                let p = |i: usize| &points[i * K..(i + 1) * K];
+                let cells: [[u32; W]; 2] =
+                    std::array::from_fn(|l| std::array::from_fn(|i| (l * W + i) as u32));
+                let slots = [trial % W, (trial / 3 + 1) % W];
+                let x = p(2 * W);
+                let signs = orient_replaced_pair::<K, W>(&points, [&cells[0], &cells[1]], slots, x);
+                for l in 0..2 {
+                    let refs: Vec<&[f64]> = (0..W)
+                        .map(|i| {
+                            if i == slots[l] {
+                                x
+                            } else {
+                                p(cells[l][i] as usize)
+                            }
+                        })
+                        .collect();
+                    if let Some(sign) = signs[l] {
+                        assert_eq!(
+                            sign,
+                            exact::orientation_sign(&refs),
+                            "K = {K}, trial {trial}"
+                        );
+                        if !lattice {
+                            decided += 1;
+                        }
+                    }
+                }
+            }
+            decided
+        }
+        let mut seed = 31u64;
+        for decided in [
+            trials::<6, 7>(&mut seed),
+            trials::<7, 8>(&mut seed),
+            trials::<8, 9>(&mut seed),
+        ] {
+            assert!(decided > 350, "random cells are decided: {decided} of 400");
+        }
+        // Below 6 dimensions the pair declines: `orient` has faster expansions there.
+        let points = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.5, 0.5];
+        assert_eq!(
+            orient_replaced_pair::<2, 3>(&points, [&[0, 1, 2], &[0, 1, 2]], [0, 1], &points[6..]),
             [None, None]
         );
     }
