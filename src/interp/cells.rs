@@ -138,18 +138,25 @@ pub(crate) fn symmetric_subdivision(
     out
 }
 
-/// Circumspheres of the simplices from their barycentric maps: `k` center coordinates, the squared
-/// radius, and 1 or 0 for whether the map is well-conditioned enough to trust (stride `k + 2`).
-fn circumspheres(tri: &Triangulation, points: &[f64], affine: &[f64]) -> Vec<f64> {
+/// Circumspheres of the simplices `first..` (as many as `out` holds) from their barycentric maps: `k`
+/// center coordinates, the squared radius, and 1 or 0 for whether the map is well-conditioned enough
+/// to trust (stride `k + 2`).
+fn circumspheres(
+    tri: &Triangulation,
+    points: &[f64],
+    affine: &[f64],
+    first: usize,
+    out: &mut [f64],
+) {
     match tri.dim {
-        1 => circumspheres_k::<1>(tri, points, affine),
-        2 => circumspheres_k::<2>(tri, points, affine),
-        3 => circumspheres_k::<3>(tri, points, affine),
-        4 => circumspheres_k::<4>(tri, points, affine),
-        5 => circumspheres_k::<5>(tri, points, affine),
-        6 => circumspheres_k::<6>(tri, points, affine),
-        7 => circumspheres_k::<7>(tri, points, affine),
-        _ => circumspheres_k::<8>(tri, points, affine),
+        1 => circumspheres_k::<1>(tri, points, affine, first, out),
+        2 => circumspheres_k::<2>(tri, points, affine, first, out),
+        3 => circumspheres_k::<3>(tri, points, affine, first, out),
+        4 => circumspheres_k::<4>(tri, points, affine, first, out),
+        5 => circumspheres_k::<5>(tri, points, affine, first, out),
+        6 => circumspheres_k::<6>(tri, points, affine, first, out),
+        7 => circumspheres_k::<7>(tri, points, affine, first, out),
+        _ => circumspheres_k::<8>(tri, points, affine, first, out),
     }
 }
 
@@ -159,45 +166,43 @@ fn circumspheres_k<const K: usize>(
     tri: &Triangulation,
     points: &[f64],
     affine: &[f64],
-) -> Vec<f64> {
+    first: usize,
+    spheres: &mut [f64],
+) {
     let stride = K + K * K;
-    let mut spheres = vec![0.0; tri.len() * (K + 2)];
-    parallel::fill_chunks(&mut spheres, K + 2, |first, share| {
-        let mut r = [0.0f64; K];
-        for (i, out) in share.chunks_exact_mut(K + 2).enumerate() {
-            let s = first + i;
-            let block = &affine[s * stride..(s + 1) * stride];
-            let (origin, inv) = block.split_at(K);
-            let v = tri.simplex(s);
-            // 2 E^T x = r with r_j = |v_j - v_0|^2, so x = E^-T r / 2.
-            let mut edge_max = 0.0f64;
-            for j in 1..=K {
-                let p = &points[v[j] as usize * K..(v[j] as usize + 1) * K];
-                let mut norm2 = 0.0;
-                for c in 0..K {
-                    let e = p[c] - origin[c];
-                    norm2 += e * e;
-                    edge_max = edge_max.max(e.abs());
-                }
-                r[j - 1] = norm2;
-            }
-            let mut r2 = 0.0;
+    let mut r = [0.0f64; K];
+    for (i, out) in spheres.chunks_exact_mut(K + 2).enumerate() {
+        let s = first + i;
+        let block = &affine[s * stride..(s + 1) * stride];
+        let (origin, inv) = block.split_at(K);
+        let v = tri.simplex(s);
+        // 2 E^T x = r with r_j = |v_j - v_0|^2, so x = E^-T r / 2.
+        let mut edge_max = 0.0f64;
+        for j in 1..=K {
+            let p = &points[v[j] as usize * K..(v[j] as usize + 1) * K];
+            let mut norm2 = 0.0;
             for c in 0..K {
-                let x: f64 = (0..K).map(|j| inv[j * K + c] * r[j]).sum::<f64>() * 0.5;
-                out[c] = origin[c] + x;
-                r2 += x * x;
+                let e = p[c] - origin[c];
+                norm2 += e * e;
+                edge_max = edge_max.max(e.abs());
             }
-            out[K] = r2;
-            let inv_max = inv.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let condition = edge_max * inv_max * K as f64;
-            out[K + 1] = if condition.is_finite() && condition < 1e6 && r2 > 0.0 {
-                1.0
-            } else {
-                0.0
-            };
+            r[j - 1] = norm2;
         }
-    });
-    spheres
+        let mut r2 = 0.0;
+        for c in 0..K {
+            let x: f64 = (0..K).map(|j| inv[j * K + c] * r[j]).sum::<f64>() * 0.5;
+            out[c] = origin[c] + x;
+            r2 += x * x;
+        }
+        out[K] = r2;
+        let inv_max = inv.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let condition = edge_max * inv_max * K as f64;
+        out[K + 1] = if condition.is_finite() && condition < 1e6 && r2 > 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+    }
 }
 
 /// Groups the simplices of `tri` into Delaunay cells: neighbours whose vertices are co-spherical.
@@ -212,11 +217,13 @@ fn cospherical_groups(tri: &Triangulation, points: &[f64], affine: &[f64]) -> Gr
         x
     }
     let p = |v: u32| &points[v as usize * k..(v as usize + 1) * k];
-    let spheres = circumspheres(tri, points, affine);
     // Per simplex, a bit per neighbour slot of a later neighbour that is co-spherical with it (the
-    // test is independent per pair, so it runs on every core; the merging below is sequential).
+    // test is independent per pair, so it runs on every core; the merging below is sequential). Each
+    // share first computes the circumspheres of its own simplices, the only ones it screens with.
     let mut cospherical = vec![0u16; tri.len()];
     parallel::fill_chunks(&mut cospherical, 1, |first, share| {
+        let mut spheres = vec![0.0; share.len() * (k + 2)];
+        circumspheres(tri, points, affine, first, &mut spheres);
         let mut refs: [&[f64]; MAX_ORDER] = [&[]; MAX_ORDER];
         for (i, bits) in share.iter_mut().enumerate() {
             let s = first + i;
@@ -234,7 +241,7 @@ fn cospherical_groups(tri: &Triangulation, points: &[f64], affine: &[f64]) -> Gr
                 };
                 let opposite = tri.simplex(t as usize)[back];
                 // Cheap screen: clearly off the circumsphere of a well-shaped simplex.
-                let sphere = &spheres[s * (k + 2)..(s + 1) * (k + 2)];
+                let sphere = &spheres[i * (k + 2)..(i + 1) * (k + 2)];
                 if sphere[k + 1] == 1.0 {
                     let q = p(opposite);
                     let d2: f64 = (0..k).map(|c| (q[c] - sphere[c]).powi(2)).sum();
@@ -578,6 +585,33 @@ mod tests {
         // Six square faces and the cube: seven centroids; 6 faces x 4 edges = 24 tetrahedra.
         assert_eq!(sub.virtual_members.len(), 7);
         assert_eq!(sub.simplices.len() / 4, 24);
+    }
+
+    #[test]
+    fn a_lattice_large_enough_for_two_threads_merges_every_cube() {
+        // 12^3 lattice points, about 8,000 Delaunay tetrahedra: the co-spherical screen runs in two
+        // shares, each with its own circumspheres, and every unit cube must still come out as one
+        // cell of its 8 corners.
+        let side = 12;
+        let mut pts = Vec::new();
+        for z in 0..side {
+            for y in 0..side {
+                for x in 0..side {
+                    pts.extend([x as f64, y as f64, z as f64]);
+                }
+            }
+        }
+        let pr = lexicographic_priority(&pts, 3);
+        let tri = triangulate(&pts, 3, &pr).unwrap_or_else(|e| panic!("{e:?}"));
+        assert!(
+            tri.len() >= parallel::MIN_PARALLEL_ITEMS,
+            "{} simplices",
+            tri.len()
+        );
+        let affine = crate::interp::complex::affine_maps(&pts, 3, &tri.simplices);
+        let sub = symmetric_subdivision(&tri, &pts, &affine);
+        assert_eq!(sub.cells.len(), (side - 1) * (side - 1) * (side - 1));
+        assert!(sub.cells.iter().all(|cell| cell.len() == 8));
     }
 
     #[test]

@@ -1,9 +1,12 @@
 //! Robust orientation and in-sphere predicates in up to 8 dimensions.
 //!
-//! Each predicate first evaluates its determinant in `f64` by Gaussian elimination with partial pivoting
-//! and a rigorous error bound (input rounding, Higham's backward error of LU, and a Hadamard-type bound
-//! of how far a determinant moves under row perturbations). Only when the bound cannot separate the value
-//! from zero is the sign computed exactly ([`super::exact`]). Exact zeros of the in-sphere test are then
+//! Each predicate first evaluates its determinant in `f64` with a rigorous error bound: orders up to 5
+//! by expansions, larger ones by Gaussian elimination, first without pivoting and then, should a pivot
+//! be zero or the bound fail, with partial pivoting (input rounding, Higham's backward error of LU, and
+//! a Hadamard-type bound of how far a determinant moves under row perturbations). Only when the bound
+//! cannot separate the value from zero is the sign computed exactly ([`super::exact`]). The
+//! triangulation's hot paths build their rows straight from the point array and test two cells at once,
+//! one per SSE2 lane ([`insphere_filtered_pair`], [`orient_replaced_pair`]). Exact zeros of the in-sphere test are then
 //! broken by *simulation of simplicity* on the lifted coordinate: point `i` is lifted to
 //! `|p_i|^2 + eps^(1 + priority_i)`, which turns the Delaunay triangulation into a regular triangulation
 //! with infinitesimal weights. That triangulation always exists, refines the Delaunay subdivision and
