@@ -393,22 +393,29 @@ fn lifted_filtered<const K: usize, const N: usize>(points: &[&[f64]], q: &[f64])
     // Fixed-length rows: no bounds check per coordinate.
     let q = q.first_chunk::<K>()?;
     for (i, y) in points.iter().enumerate().take(N) {
-        let y = y.first_chunk::<K>()?;
-        let mut norm2 = 0.0;
-        let mut largest = 0.0f64;
-        for c in 0..K {
-            let v = y[c] - q[c];
-            m[i][c] = v;
-            norm2 += v * v;
-            largest = larger(largest, v.abs());
-        }
-        m[i][K] = norm2;
-        max[i] = larger(largest, norm2);
-        // Differences are rounded once (relative u); the sum of squares within (K + 4) u.
-        err[i] = UNIT_ROUNDOFF * largest + (K as f64 + 4.0) * UNIT_ROUNDOFF * norm2;
+        (max[i], err[i]) = lifted_row(y.first_chunk::<K>()?, q, &mut m[i]);
     }
     // Differences rounded once; the lifted column within (K + 4) u, K + 3 more than once.
     filtered_det_sign(&mut m, &max, &err, relative_input_error(N, K + 3))
+}
+
+/// Writes the lifted row `[y - q, |y - q|^2]` of the in-sphere determinant into `row` (`y` and `q`
+/// have its length less one) and returns its max-norm and the bound of its error: the differences are
+/// rounded once (relative `u`), the sum of squares is within `(k + 4) u`.
+#[inline(always)]
+fn lifted_row<const N: usize>(y: &[f64], q: &[f64], row: &mut [f64; N]) -> (f64, f64) {
+    let k = N - 1;
+    let mut norm2 = 0.0;
+    let mut largest = 0.0f64;
+    for c in 0..k {
+        let d = y[c] - q[c];
+        row[c] = d;
+        norm2 += d * d;
+        largest = larger(largest, d.abs());
+    }
+    row[k] = norm2;
+    let err = UNIT_ROUNDOFF * largest + (k as f64 + 4.0) * UNIT_ROUNDOFF * norm2;
+    (larger(largest, norm2), err)
 }
 
 /// Where `q` lies against the circumsphere of the positively oriented cell `cell` (`N` indices into
@@ -431,19 +438,7 @@ pub(crate) fn insphere_filtered<const N: usize>(
     let mut err = [0.0f64; N];
     for (i, &v) in cell.iter().enumerate() {
         let start = v as usize * k;
-        let y = points.get(start..start + k)?;
-        let mut norm2 = 0.0;
-        let mut largest = 0.0f64;
-        for c in 0..k {
-            let d = y[c] - q[c];
-            m[i][c] = d;
-            norm2 += d * d;
-            largest = larger(largest, d.abs());
-        }
-        m[i][k] = norm2;
-        max[i] = larger(largest, norm2);
-        // As in `lifted_filtered`.
-        err[i] = UNIT_ROUNDOFF * largest + (k as f64 + 4.0) * UNIT_ROUNDOFF * norm2;
+        (max[i], err[i]) = lifted_row(points.get(start..start + k)?, q, &mut m[i]);
     }
     let s = filtered_det_sign(&mut m, &max, &err, relative_input_error(N, k + 3))?;
     // As in `insphere_exact`.
@@ -479,16 +474,7 @@ fn lifted_pair_sign<const N: usize>(
 ) -> Option<[Option<Sign>; 2]> {
     let k = N - 1;
     let q = q.get(..k)?;
-    let mut e = PairElimination {
-        m: [[[0.0f64; 2]; N]; N],
-        max: [[0.0f64; 2]; N],
-        err: [[0.0f64; 2]; N],
-        lu_sum: [[0.0f64; 2]; N],
-        det: [1.0; 2],
-        base_product: [1.0; 2],
-        relative: [0.0; 2],
-        gamma: (N as f64 * UNIT_ROUNDOFF) / (1.0 - N as f64 * UNIT_ROUNDOFF),
-    };
+    let mut e = PairElimination::<N>::new();
     for i in 0..N {
         let start = [cells[0][i] as usize * k, cells[1][i] as usize * k];
         let y = [
@@ -566,16 +552,7 @@ fn orient_pair_sign<const K: usize, const W: usize>(
         }
     };
     let origin = [point(0, 0)?, point(1, 0)?];
-    let mut e = PairElimination {
-        m: [[[0.0f64; 2]; K]; K],
-        max: [[0.0f64; 2]; K],
-        err: [[0.0f64; 2]; K],
-        lu_sum: [[0.0f64; 2]; K],
-        det: [1.0; 2],
-        base_product: [1.0; 2],
-        relative: [0.0; 2],
-        gamma: (K as f64 * UNIT_ROUNDOFF) / (1.0 - K as f64 * UNIT_ROUNDOFF),
-    };
+    let mut e = PairElimination::<K>::new();
     for j in 0..K {
         let p = [point(0, j + 1)?, point(1, j + 1)?];
         let mut largest = [0.0f64; 2];
@@ -620,6 +597,21 @@ struct PairElimination<const N: usize> {
 }
 
 impl<const N: usize> PairElimination<N> {
+    /// Two zero matrices, for the caller to fill with its rows, their bounds and errors.
+    #[inline(always)]
+    fn new() -> Self {
+        Self {
+            m: [[[0.0; 2]; N]; N],
+            max: [[0.0; 2]; N],
+            err: [[0.0; 2]; N],
+            lu_sum: [[0.0; 2]; N],
+            det: [1.0; 2],
+            base_product: [1.0; 2],
+            relative: [0.0; 2],
+            gamma: (N as f64 * UNIT_ROUNDOFF) / (1.0 - N as f64 * UNIT_ROUNDOFF),
+        }
+    }
+
     /// [`UnpivotedElimination::step`] in both lanes; `None` on a zero pivot or zero row in either.
     #[inline(always)]
     fn step(&mut self, k: usize) -> Option<()> {
@@ -854,6 +846,11 @@ pub(crate) fn insphere_perturbed(
 mod tests {
     use super::*;
 
+    /// `[trial::<n>(seed), ...]` for each listed order `n`: a seeded trial at several orders in turn.
+    macro_rules! at_orders {
+        ($trial:ident, $seed:expr, $($n:literal)*) => { [$($trial::<$n>($seed)),*] };
+    }
+
     fn lcg(state: &mut u64) -> f64 {
         *state = state
             .wrapping_mul(6364136223846793005)
@@ -1065,13 +1062,7 @@ mod tests {
         }
         let mut seed = 5u64;
         // Orders 4 and 5 are the Laplace expansions, 6 to 8 the eliminations.
-        for (declined, decided) in [
-            trials::<4>(&mut seed),
-            trials::<5>(&mut seed),
-            trials::<6>(&mut seed),
-            trials::<7>(&mut seed),
-            trials::<8>(&mut seed),
-        ] {
+        for (declined, decided) in at_orders!(trials, &mut seed, 4 5 6 7 8) {
             assert!(declined > 300, "flat simplices go to exact arithmetic");
             assert!(decided > 800, "clear cases are decided in f64");
         }
@@ -1127,6 +1118,33 @@ mod tests {
         (m, max, err)
     }
 
+    /// `count` points of `k` coordinates in one array: uniform in the unit box, or on the lattice
+    /// `{0, 0.5, 1}^k` (zero differences, so zero pivots, and exact ties) when `lattice`.
+    fn sample_points(seed: &mut u64, count: usize, k: usize, lattice: bool) -> Vec<f64> {
+        (0..count * k)
+            .map(|_| {
+                let x = lcg(seed);
+                if lattice { (x * 3.0).floor() * 0.5 } else { x }
+            })
+            .collect()
+    }
+
+    /// Orders `cell` (indices into `points`, `k` coordinates each) positively; `false` if it is flat.
+    fn orient_cell<const N: usize>(points: &[f64], k: usize, cell: &mut [u32; N]) -> bool {
+        let refs: Vec<&[f64]> = cell
+            .iter()
+            .map(|&v| &points[v as usize * k..(v as usize + 1) * k])
+            .collect();
+        match orient(&refs) {
+            Ordering::Equal => false,
+            Ordering::Less => {
+                cell.swap(0, 1);
+                true
+            }
+            Ordering::Greater => true,
+        }
+    }
+
     #[test]
     fn the_flat_insphere_filter_gives_the_exact_sign_or_declines() {
         // Random cells of 2 to 8 dimensions with their points in one flat array, a quarter of them on
@@ -1137,26 +1155,13 @@ mod tests {
             let k = N - 1;
             let (mut decided, mut declined) = (0, 0);
             for trial in 0..400 {
-                let lattice = trial % 4 == 0;
-                let coordinate = |seed: &mut u64| {
-                    if lattice {
-                        (lcg(seed) * 4.0).floor() * 0.5
-                    } else {
-                        lcg(seed)
-                    }
-                };
-                let points: Vec<f64> = (0..(N + 1) * k).map(|_| coordinate(seed)).collect();
+                let points = sample_points(seed, N + 1, k, trial % 4 == 0);
                 let p = |i: usize| &points[i * k..(i + 1) * k];
                 let mut cell: [u32; N] = std::array::from_fn(|i| i as u32);
-                let mut refs: Vec<&[f64]> = (0..N).map(p).collect();
-                match orient(&refs) {
-                    Ordering::Equal => continue,
-                    Ordering::Less => {
-                        cell.swap(0, 1);
-                        refs.swap(0, 1);
-                    }
-                    Ordering::Greater => {}
+                if !orient_cell(&points, k, &mut cell) {
+                    continue;
                 }
+                let refs: Vec<&[f64]> = cell.iter().map(|&v| p(v as usize)).collect();
                 let q = p(N);
                 let exact = insphere_exact(&refs, q);
                 match insphere_filtered(&points, &cell, q) {
@@ -1181,15 +1186,7 @@ mod tests {
             (decided, declined)
         }
         let mut seed = 23u64;
-        for (decided, declined) in [
-            trials::<3>(&mut seed),
-            trials::<4>(&mut seed),
-            trials::<5>(&mut seed),
-            trials::<6>(&mut seed),
-            trials::<7>(&mut seed),
-            trials::<8>(&mut seed),
-            trials::<9>(&mut seed),
-        ] {
+        for (decided, declined) in at_orders!(trials, &mut seed, 3 4 5 6 7 8 9) {
             assert!(decided > 250, "random cells are decided in f64: {decided}");
             assert!(
                 declined < 150,
@@ -1208,25 +1205,12 @@ mod tests {
             let mut decided = 0;
             for trial in 0..300 {
                 let lattice = trial % 3 == 0;
-                let points: Vec<f64> = (0..(2 * N + 1) * k)
-                    .map(|_| {
-                        let x = lcg(seed);
-                        if lattice { (x * 3.0).floor() * 0.5 } else { x }
-                    })
-                    .collect();
+                let points = sample_points(seed, 2 * N + 1, k, lattice);
                 let p = |i: usize| &points[i * k..(i + 1) * k];
                 let mut cells: [[u32; N]; 2] =
                     std::array::from_fn(|l| std::array::from_fn(|i| (l * N + i) as u32));
-                let mut flat = false;
-                for cell in &mut cells {
-                    let refs: Vec<&[f64]> = cell.iter().map(|&v| p(v as usize)).collect();
-                    match orient(&refs) {
-                        Ordering::Equal => flat = true,
-                        Ordering::Less => cell.swap(0, 1),
-                        Ordering::Greater => {}
-                    }
-                }
-                if flat {
+                let [first, second] = &mut cells;
+                if !(orient_cell(&points, k, first) && orient_cell(&points, k, second)) {
                     continue;
                 }
                 let q = p(2 * N);
@@ -1244,15 +1228,7 @@ mod tests {
             decided
         }
         let mut seed = 29u64;
-        for decided in [
-            trials::<3>(&mut seed),
-            trials::<4>(&mut seed),
-            trials::<5>(&mut seed),
-            trials::<6>(&mut seed),
-            trials::<7>(&mut seed),
-            trials::<8>(&mut seed),
-            trials::<9>(&mut seed),
-        ] {
+        for decided in at_orders!(trials, &mut seed, 3 4 5 6 7 8 9) {
             assert!(decided > 350, "random cells are decided: {decided} of 400");
         }
         // A zero pivot in one lane leaves both to the single test; the other lane is not guessed.
@@ -1284,12 +1260,7 @@ mod tests {
             let mut decided = 0;
             for trial in 0..300 {
                 let lattice = trial % 3 == 0;
-                let points: Vec<f64> = (0..(2 * W + 1) * K)
-                    .map(|_| {
-                        let x = lcg(seed);
-                        if lattice { (x * 3.0).floor() * 0.5 } else { x }
-                    })
-                    .collect();
+                let points = sample_points(seed, 2 * W + 1, K, lattice);
                 let p = |i: usize| &points[i * K..(i + 1) * K];
                 let cells: [[u32; W]; 2] =
                     std::array::from_fn(|l| std::array::from_fn(|i| (l * W + i) as u32));
