@@ -1,11 +1,12 @@
 //! Benchmarks of the interpolation engine on the inputs `benches/scipy_reference.py` times with scipy:
-//! building the pose space, dragged single queries, random batches, and poses outside the hull.
+//! building the pose space, dragged single queries (returned, and into a kept result), random
+//! batches, and poses outside the hull.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 mod inputs;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use posespace::interp::{BatchWeights, BuildOptions, Locator, PoseSpace};
+use posespace::interp::{BatchWeights, BuildOptions, Evaluation, Locator, PoseSpace};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -100,6 +101,28 @@ fn queries(c: &mut Criterion) {
                 let mut locator = Locator::default();
                 for q in path.chunks_exact(d) {
                     black_box(space.evaluate(q, &mut locator).unwrap());
+                }
+            })
+        });
+    }
+    group.finish();
+    // The same drag into one kept result (`evaluate_into`, what a bake or a driver uses).
+    let mut group = c.benchmark_group("drag_kept");
+    group
+        .sample_size(20)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2));
+    for (d, n, points, space) in &spaces {
+        let (d, n) = (*d, *n);
+        let path = drag_path(points, 4096);
+        let mut kept = Evaluation::default();
+        group.throughput(Throughput::Elements(4096));
+        group.bench_function(BenchmarkId::new(format!("d{d}"), n), |b| {
+            b.iter(|| {
+                let mut locator = Locator::default();
+                for q in path.chunks_exact(d) {
+                    space.evaluate_into(q, &mut locator, &mut kept).unwrap();
+                    black_box(&kept);
                 }
             })
         });

@@ -6,8 +6,9 @@
 //! virtual vertex (a co-spherical cell's centroid) shares its weight with the cell's samples, so a
 //! sample may repeat and the row is sorted and merged. A pose inside a simplex of real samples at full
 //! weight, nearly every query of a drag or a batch, needs none of that: [`Blend::plain_entries`]
-//! sorts its at most nine vertices with a branch-free network and finishes them with the same
-//! arithmetic, so the bits are those of the row.
+//! lists its at most nine vertices in the order the build sorted them in once ([`slot_orders`], a
+//! branch-free network per simplex) and finishes them with the same arithmetic, so the bits are
+//! those of the row.
 
 use super::complex::Complex;
 use super::locate::{Landing, MAX_DIM};
@@ -64,24 +65,36 @@ impl Blend {
         if self.scale != 1.0 || self.rest.is_some() {
             return None;
         }
-        let verts = complex.simplex(self.landing.simplex as usize);
+        let s = self.landing.simplex as usize;
+        let verts = complex.simplex(s);
         let w = verts.len();
         let bary = self.landing.bary.get(..w)?;
-        if w > out.len() || verts.iter().any(|&v| v as usize >= complex.n_samples) {
+        let order = *complex.slot_order.get(s)?;
+        if w == 0 || w > out.len() {
+            return None;
+        }
+        // The largest vertex comes last in the order: the simplex has a virtual vertex if it is one.
+        let last = (order >> (4 * (w - 1))) as usize & 15;
+        if verts
+            .get(last)
+            .is_none_or(|&v| v as usize >= complex.n_samples)
+        {
             return None;
         }
         // The row's own check, over the same values in the same order.
         if !is_partition(bary.iter().copied().filter(|&b| b > 0.0)) {
             return None;
         }
-        let sorted = sorted_slots(verts);
-        let keys = sorted.get(..w)?;
         let mut kept = 0;
-        for &key in keys.iter() {
-            let slot = (key & 15) as usize;
-            let b = bary[slot];
+        let mut rest = order;
+        for _ in 0..w {
+            let slot = (rest & 15) as usize;
+            rest >>= 4;
+            let (Some(&v), Some(&b)) = (verts.get(slot), bary.get(slot)) else {
+                return None;
+            };
             if b > 0.0 {
-                out[kept] = ((key >> 4) as usize, b);
+                out[kept] = (v as usize, b);
                 kept += 1;
             }
         }
@@ -90,9 +103,39 @@ impl Blend {
     }
 }
 
+/// Per simplex (`w` vertex ids each), its slots in increasing order of vertex id, four bits each with
+/// the smallest vertex's slot in the low bits: the order in which a plain blend lists its samples
+/// (the row's sort by `(sample, slot)`), computed once per build so that a query sorts nothing.
+pub(super) fn slot_orders(simplices: &[u32], w: usize) -> Vec<u64> {
+    match w {
+        0 | 1 => slot_orders_n::<1>(simplices),
+        2 => slot_orders_n::<2>(simplices),
+        3 => slot_orders_n::<3>(simplices),
+        4 => slot_orders_n::<4>(simplices),
+        5 => slot_orders_n::<5>(simplices),
+        6 => slot_orders_n::<6>(simplices),
+        7 => slot_orders_n::<7>(simplices),
+        8 => slot_orders_n::<8>(simplices),
+        _ => slot_orders_n::<9>(simplices),
+    }
+}
+
+fn slot_orders_n<const N: usize>(simplices: &[u32]) -> Vec<u64> {
+    simplices
+        .chunks_exact(N)
+        .map(|verts| {
+            let sorted = sorted_slots_n::<N>(verts);
+            sorted[..N]
+                .iter()
+                .enumerate()
+                .fold(0u64, |order, (i, &key)| order | ((key & 15) << (4 * i)))
+        })
+        .collect()
+}
+
 /// The keys `(vertex << 4) | slot` of a simplex's (at most nine) vertices, sorted; unused keys at the
 /// end are `u64::MAX`. A const-generic network per vertex count, so the keys stay in registers.
-#[inline]
+#[cfg(test)]
 fn sorted_slots(verts: &[u32]) -> [u64; MAX_DIM + 1] {
     match verts.len() {
         0 | 1 => sorted_slots_n::<1>(verts),
@@ -120,8 +163,7 @@ fn sorted_slots_n<const N: usize>(verts: &[u32]) -> [u64; MAX_DIM + 1] {
 }
 
 /// Sorts a handful of keys with odd-even transposition: `N` rounds of compare-exchanges of
-/// neighbours, each a minimum and a maximum, so no branch depends on the keys (an insertion sort of a
-/// simplex's vertices mispredicts about once per vertex).
+/// neighbours, each a minimum and a maximum, so no branch depends on the keys.
 #[inline(always)]
 fn odd_even_sort<const N: usize>(keys: &mut [u64; N]) {
     for round in 0..N {
@@ -138,7 +180,7 @@ fn odd_even_sort<const N: usize>(keys: &mut [u64; N]) {
 #[cfg(test)]
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
-    use super::sorted_slots;
+    use super::{slot_orders, sorted_slots};
     use crate::interp::random::SplitMix64;
     use crate::interp::weights::{Row, Weights};
     use crate::interp::{BuildOptions, Extrapolation, Locator, PoseSpace};
@@ -227,6 +269,32 @@ mod tests {
             }
         }
         assert!(refused > 100, "{refused} of 200 refused");
+    }
+
+    #[test]
+    fn the_slot_orders_list_every_simplex_by_vertex_then_slot() {
+        let mut rng = SplitMix64::new(5);
+        for w in 1..=9 {
+            let simplices: Vec<u32> = (0..300 * w).map(|_| (rng.next_u64() % 50) as u32).collect();
+            let orders = slot_orders(&simplices, w);
+            assert_eq!(orders.len(), 300);
+            for (verts, &order) in simplices.chunks_exact(w).zip(&orders) {
+                let mut expected: Vec<(u32, usize)> = verts
+                    .iter()
+                    .enumerate()
+                    .map(|(slot, &v)| (v, slot))
+                    .collect();
+                expected.sort_unstable();
+                let listed: Vec<(u32, usize)> = (0..w)
+                    .map(|i| {
+                        let slot = (order >> (4 * i)) as usize & 15;
+                        (verts[slot], slot)
+                    })
+                    .collect();
+                assert_eq!(listed, expected, "w = {w}");
+                assert_eq!(order >> (4 * w), 0, "w = {w}: no bits past the last slot");
+            }
+        }
     }
 
     #[test]

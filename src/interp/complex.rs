@@ -1,6 +1,7 @@
 //! The simplicial complex that queries run on: vertices (samples and virtual centroids), simplices
 //! with their precomputed barycentric maps, adjacency, and the hull boundary.
 
+use super::blend::slot_orders;
 use super::cells::{CellList, Subdivision, determinant};
 use super::delaunay::{NONE, Triangulation};
 use super::grid::StartGrid;
@@ -39,6 +40,9 @@ pub(crate) struct Complex {
     /// Per simplex: a bound above which a smallest barycentric coordinate certifies that no other
     /// simplex holds the point within the walk's tolerance ([`unique_bounds`]).
     pub unique: Vec<f64>,
+    /// Per simplex: its vertex slots in increasing order of vertex id, four bits each
+    /// ([`slot_orders`]), the order a query lists its weights in.
+    pub slot_order: Vec<u64>,
 }
 
 /// The boundary of the triangulated region: facets of simplices with no neighbour.
@@ -183,13 +187,17 @@ impl Complex {
             symmetric,
             grid: StartGrid::default(),
             unique: Vec::new(),
+            slot_order: Vec::new(),
         };
-        // The start grid needs only the vertices and simplices: for a large complex it is built on a
-        // second core while this one bounds the unique landings and builds the hull.
+        // The start grid and the slot orders need only the vertices and simplices: for a large complex
+        // they are built on a second core while this one bounds the unique landings and builds the hull.
         let concurrently = parallel::threads_for(complex.len()) > 1;
-        let (grid, (unique, hull)) = parallel::join(
+        let ((grid, slot_order), (unique, hull)) = parallel::join(
             concurrently,
-            || complex.build_grid(),
+            || {
+                let orders = slot_orders(&complex.simplices, dim + 1);
+                (complex.build_grid(), orders)
+            },
             || {
                 let unique = unique_bounds(&complex.coords, dim, &complex.affine);
                 (unique, complex.build_hull())
@@ -198,6 +206,7 @@ impl Complex {
         complex.unique = unique;
         complex.hull = hull;
         complex.grid = grid;
+        complex.slot_order = slot_order;
         complex
     }
 

@@ -109,7 +109,9 @@ impl Complex {
     }
 
     fn locate_k<const K: usize>(&self, z: &[f64], hint: &mut Locator) -> Landing {
-        let valid = (hint.simplex as usize) < self.len();
+        // The count of simplices with a constant divisor (`len()` divides by a runtime one).
+        let count = self.simplices.len() / (K + 1);
+        let valid = (hint.simplex as usize) < count;
         let start = match hint.batch {
             None if valid => hint.simplex,
             None => self.grid.start(z),
@@ -168,7 +170,7 @@ impl Complex {
         how: BatchStart,
     ) -> Landing {
         let last = hint.simplex;
-        if (last as usize) < self.len() {
+        if (last as usize) < self.simplices.len() / (K + 1) {
             let found = match how {
                 BatchStart::Walk => match self.walk_k::<K>(z, last) {
                     Walk::Inside(s, bary) => Some((s, bary)),
@@ -203,7 +205,9 @@ impl Complex {
     }
 
     /// Barycentric coordinates of `z` in simplex `s`, for a working dimension `K` known at compile time.
-    #[inline]
+    /// Always inlined: returned through memory, its coordinates were stored one by one and read back
+    /// two at a time, which stalled the load (a fifth of a dragged query's time in the walk).
+    #[inline(always)]
     fn barycentric_k<const K: usize>(&self, s: usize, z: &[f64]) -> [f64; MAX_DIM + 1] {
         let stride = K + K * K;
         let block = &self.affine_block(s)[..stride];
@@ -230,7 +234,7 @@ impl Complex {
     #[inline(always)]
     pub(crate) fn walk_k<const K: usize>(&self, z: &[f64], start: u32) -> Walk {
         let mut s = start as usize;
-        let max_steps = 64 + 4 * self.len();
+        let max_steps = 64 + 4 * (self.simplices.len() / (K + 1));
         let mut previous = NONE;
         for _ in 0..max_steps {
             let bary = self.barycentric_k::<K>(s, z);
@@ -492,7 +496,8 @@ fn clamp_normalize(bary: &mut [f64]) {
         }
         total += *b;
     }
-    if total > 0.0 {
+    // Dividing by exactly 1 changes no bit: skipped (most coordinates already sum to 1 exactly).
+    if total > 0.0 && total != 1.0 {
         bary.iter_mut().for_each(|b| *b /= total);
     }
 }

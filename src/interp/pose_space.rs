@@ -58,11 +58,14 @@ impl FarQueries {
     /// to `pulled`), and how far it moved (0 when near). Near coordinates are kept as they are, so the
     /// nearest hull point of the clamped query is that of `u` to within `extent / limit`; the distance
     /// to the hull is about the clamped one plus the move.
+    #[inline]
     fn pull<'a>(&self, u: &'a [f64], pulled: &'a mut [f64; MAX_DIM]) -> (&'a [f64], f64) {
-        let far = u
-            .iter()
-            .zip(&self.centre)
-            .any(|(a, c)| (a - c).abs() > self.limit);
+        // Every coordinate is tested (no early exit): a branch per coordinate costs more than the
+        // test, and nearly every query is near.
+        let mut far = false;
+        for (a, c) in u.iter().zip(&self.centre) {
+            far |= (a - c).abs() > self.limit;
+        }
         if !far {
             return (u, 0.0);
         }
@@ -97,9 +100,10 @@ pub struct PoseSpace {
 }
 
 /// Where a pose landed, the way `spade`'s `locate` answers.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Location {
     /// There is a single sample pose; it carries all the weight.
+    #[default]
     Single,
     /// Inside (or on the boundary of) a simplex of the triangulation.
     Inside {
@@ -115,8 +119,9 @@ pub enum Location {
     },
 }
 
-/// Weights of a pose and where they came from.
-#[derive(Clone, Debug, PartialEq)]
+/// Weights of a pose and where they came from. The default is no weights at the single sample, what
+/// [`PoseSpace::evaluate_into`] overwrites.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Evaluation {
     /// The blendshape weights.
     pub weights: Weights,
@@ -330,47 +335,87 @@ impl PoseSpace {
 
     /// Weights and location of `pose`, starting the search where `locator` last landed.
     pub fn evaluate(&self, pose: &[f64], locator: &mut Locator) -> Result<Evaluation, QueryError> {
+        let mut evaluation = Evaluation::default();
+        self.evaluate_into(pose, locator, &mut evaluation)?;
+        Ok(evaluation)
+    }
+
+    /// [`Self::evaluate`] into a result the caller keeps from one query to the next (a drag, a bake,
+    /// a driver): written in place, so nothing is copied out, and its heap room (more than nine
+    /// samples on) is reused. On an error `out` is left as it was.
+    pub fn evaluate_into(
+        &self,
+        pose: &[f64],
+        locator: &mut Locator,
+        out: &mut Evaluation,
+    ) -> Result<(), QueryError> {
         if pose.len() != self.dim {
             return Err(QueryError::WrongLength {
                 expected: self.dim,
                 found: pose.len(),
             });
         }
-        if let Some((dof, &value)) = pose.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(QueryError::NonFinite { dof, value });
+        // One test over every value (no branch per value); the error looks for the first bad one.
+        if !pose.iter().fold(true, |finite, v| finite & v.is_finite()) {
+            return Err(Self::non_finite(pose));
         }
         let mut u = [0.0; MAX_DOFS];
         self.normalize_into(pose, &mut u[..self.dim]);
-        Ok(self.evaluate_normalized(&u[..self.dim], locator))
+        self.evaluate_normalized_into(&u[..self.dim], locator, out);
+        Ok(())
+    }
+
+    /// The error for a pose with a non-finite value: the first one.
+    #[cold]
+    fn non_finite(pose: &[f64]) -> QueryError {
+        let (dof, value) = pose
+            .iter()
+            .copied()
+            .enumerate()
+            .find(|(_, v)| !v.is_finite())
+            .unwrap_or((0, f64::NAN));
+        QueryError::NonFinite { dof, value }
     }
 
     /// Weights and location of a pose given in normalised coordinates (finite, `dim` values).
-    #[inline]
     pub fn evaluate_normalized(&self, u: &[f64], locator: &mut Locator) -> Evaluation {
-        let mut row = Row::default();
-        let mut location = match &self.complex {
+        let mut evaluation = Evaluation::default();
+        self.evaluate_normalized_into(u, locator, &mut evaluation);
+        evaluation
+    }
+
+    /// [`Self::evaluate_normalized`] into a kept result, as [`Self::evaluate_into`].
+    #[inline]
+    pub fn evaluate_normalized_into(&self, u: &[f64], locator: &mut Locator, out: &mut Evaluation) {
+        // The general row (192 bytes to clear) only where the plain path refuses the blend.
+        let mut row = match &self.complex {
             Some(complex) => {
                 let (blend, location) = self.blend(complex, u, locator);
-                let mut evaluation = Evaluation {
-                    weights: Weights::default(),
-                    location,
-                };
-                if evaluation.weights.finish_plain(&blend, complex) {
-                    return evaluation;
+                out.location = location;
+                if out.weights.finish_plain(&blend, complex) {
+                    return;
                 }
+                let mut row = Row::default();
                 blend.emit(complex, &mut |s, w| row.push(s, w));
-                location
+                row
             }
-            None => self.single(u, &mut |s, w| row.push(s, w)),
+            None => {
+                let mut row = Row::default();
+                out.location = self.single(u, &mut |s, w| row.push(s, w));
+                row
+            }
         };
+        self.finish_row(u, &mut row, out);
+    }
+
+    /// The weights of a general row into `out`: merged and renormalised, or the nearest sample's
+    /// where they are not a partition of unity.
+    fn finish_row(&self, u: &[f64], row: &mut Row, out: &mut Evaluation) {
         if !is_partition(row.as_slice().iter().map(|p| p.1)) {
             row.clear();
-            location = self.nearest_sample(u, &mut |s, w| row.push(s, w));
+            out.location = self.nearest_sample(u, &mut |s, w| row.push(s, w));
         }
-        Evaluation {
-            weights: Weights::from_row(&mut row),
-            location,
-        }
+        out.weights.assign_row(row);
     }
 
     /// Where a normalised pose (finite, `dim` values) lands, without computing its weights: the

@@ -39,21 +39,26 @@ impl std::fmt::Debug for Weights {
 impl Weights {
     /// The weights of a row of unsorted contributions that may repeat samples: merged, zeros dropped,
     /// renormalised ([`Row::finish`], the arithmetic a batch row gets too).
+    #[cfg(test)]
     pub(crate) fn from_row(row: &mut Row) -> Self {
-        let finished = row.finish();
-        let mut weights = Self {
-            len: finished.len(),
-            ..Self::default()
-        };
-        if finished.len() <= INLINE {
-            weights.inline[..finished.len()].copy_from_slice(finished);
-        } else {
-            weights.heap = finished.to_vec();
-        }
+        let mut weights = Self::default();
+        weights.assign_row(row);
         weights
     }
 
-    /// Sets these (empty) weights to those of a blend that is one simplex of real samples at full
+    /// Sets these weights to those of a row ([`Self::from_row`], in place).
+    pub(crate) fn assign_row(&mut self, row: &mut Row) {
+        let finished = row.finish();
+        self.len = finished.len();
+        self.heap.clear();
+        if finished.len() <= INLINE {
+            self.inline[..finished.len()].copy_from_slice(finished);
+        } else {
+            self.heap.extend_from_slice(finished);
+        }
+    }
+
+    /// Sets these weights to those of a blend that is one simplex of real samples at full
     /// weight, finished without a row ([`Blend::plain_entries`]); false, changing nothing, for any
     /// other blend. In place: the caller's result is written once, not moved.
     #[inline]
@@ -61,6 +66,7 @@ impl Weights {
         match blend.plain_entries(complex, &mut self.inline) {
             Some(len) => {
                 self.len = len;
+                self.heap.clear();
                 true
             }
             None => false,

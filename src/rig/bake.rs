@@ -7,7 +7,7 @@
 
 use super::evaluate::{RegionError, RigEvaluator};
 use super::project::Project;
-use crate::interp::Locator;
+use crate::interp::{Evaluation, Locator};
 use thiserror::Error;
 
 /// Why a frame could not be baked.
@@ -46,6 +46,8 @@ pub struct Baker {
     /// `(region, dof)` names of every frame value.
     names: Vec<(String, String)>,
     locators: Vec<Locator>,
+    /// The last region's weights, kept so that each frame's are written in place.
+    evaluation: Evaluation,
 }
 
 impl Baker {
@@ -69,6 +71,7 @@ impl Baker {
             offsets,
             names,
             locators,
+            evaluation: Evaluation::default(),
         })
     }
 
@@ -120,9 +123,17 @@ impl Baker {
         for (r, region) in self.evaluator.regions.iter().enumerate() {
             let slice = &values[self.offsets[r]..self.offsets[r + 1]];
             // The values are checked above, so the query cannot fail.
-            let Ok(evaluation) = region.space.evaluate(slice, &mut self.locators[r]) else {
+            let Some(locator) = self.locators.get_mut(r) else {
                 continue;
             };
+            let evaluation = &mut self.evaluation;
+            if region
+                .space
+                .evaluate_into(slice, locator, evaluation)
+                .is_err()
+            {
+                continue;
+            }
             for &(sample, w) in evaluation.weights.entries() {
                 if let Some(Some(column)) = region.sample_shape.get(sample)
                     && let Some(slot) = out.get_mut(*column)

@@ -9,6 +9,7 @@ mod batch;
 mod bench_inputs;
 mod cases;
 mod far_queries;
+mod kept_result;
 mod layering;
 mod on_at_once;
 mod properties;
