@@ -20,7 +20,8 @@ const LANES: usize = 8;
 pub(crate) struct HullPoints {
     dim: usize,
     rows: Vec<f64>,
-    /// Block `b` of axis `c` at `c * blocks + b`.
+    /// Axis `c` of block `b` at `b * dim + c`: a block's axes together, so that a scan reads each
+    /// block as one slice of known length (one bounds check per block, not one per axis).
     axes: Vec<[f64; LANES]>,
 }
 
@@ -33,7 +34,7 @@ impl HullPoints {
         let mut axes = vec![[0.0; LANES]; blocks * dim];
         for (i, row) in rows.chunks_exact(dim_or_1).enumerate() {
             for (c, &x) in row.iter().enumerate() {
-                axes[c * blocks + i / LANES][i % LANES] = x;
+                axes[(i / LANES) * dim + c][i % LANES] = x;
             }
         }
         Self { dim, rows, axes }
@@ -56,10 +57,16 @@ impl HullPoints {
     ) {
         let n = self.len();
         let blocks = n.div_ceil(LANES);
-        for block in 0..blocks {
+        let Some(z) = z.first_chunk::<K>() else {
+            return; // never: `z` has the hull's dimension
+        };
+        for (block, columns) in self.axes.chunks_exact(K).enumerate().take(blocks) {
+            let Some(columns) = columns.first_chunk::<K>() else {
+                continue; // never: the chunks are `K` long
+            };
             let mut values = [0.0f64; LANES];
             for c in 0..K {
-                let column = &self.axes[c * blocks + block];
+                let column = &columns[c];
                 let zc = z[c];
                 for (sum, &v) in values.iter_mut().zip(column) {
                     *sum += a(c, v - zc);
