@@ -189,18 +189,17 @@ impl Complex {
             unique: Vec::new(),
             slot_order: Vec::new(),
         };
-        // The start grid and the slot orders need only the vertices and simplices: for a large complex
-        // they are built on a second core while this one bounds the unique landings and builds the hull.
+        // The start grid needs only the vertices and simplices: for a large complex it is built on a
+        // second core while this one bounds the unique landings, builds the hull and sorts each
+        // simplex's slots (the grid is the longer of the two sides, by about as much as the sort).
         let concurrently = parallel::threads_for(complex.len()) > 1;
-        let ((grid, slot_order), (unique, hull)) = parallel::join(
+        let (grid, (unique, hull, slot_order)) = parallel::join(
             concurrently,
-            || {
-                let orders = slot_orders(&complex.simplices, dim + 1);
-                (complex.build_grid(), orders)
-            },
+            || complex.build_grid(),
             || {
                 let unique = unique_bounds(&complex.coords, dim, &complex.affine);
-                (unique, complex.build_hull())
+                let orders = slot_orders(&complex.simplices, dim + 1);
+                (unique, complex.build_hull(), orders)
             },
         );
         complex.unique = unique;
