@@ -87,42 +87,39 @@ fn queries(c: &mut Criterion) {
         });
     }
     group.finish();
-    let mut group = c.benchmark_group("drag");
-    group
-        .sample_size(20)
-        .warm_up_time(Duration::from_millis(300))
-        .measurement_time(Duration::from_secs(2));
-    for (d, n, points, space) in &spaces {
-        let (d, n) = (*d, *n);
-        let path = drag_path(points, 4096);
-        group.throughput(Throughput::Elements(4096));
-        group.bench_function(BenchmarkId::new(format!("d{d}"), n), |b| {
-            b.iter(|| {
-                let mut locator = Locator::default();
-                for q in path.chunks_exact(d) {
-                    black_box(space.evaluate(q, &mut locator).unwrap());
-                }
-            })
-        });
-    }
-    group.finish();
+    drag_group(c, "drag", &spaces, |space, q, locator| {
+        black_box(space.evaluate(q, locator).unwrap());
+    });
     // The same drag into one kept result (`evaluate_into`, what a bake or a driver uses).
-    let mut group = c.benchmark_group("drag_kept");
+    let mut kept = Evaluation::default();
+    drag_group(c, "drag_kept", &spaces, |space, q, locator| {
+        space.evaluate_into(q, locator, &mut kept).unwrap();
+        black_box(&kept);
+    });
+}
+
+/// One benchmark group of drags: `query` on each pose of each set's path, with one `Locator` per
+/// pass.
+fn drag_group(
+    c: &mut Criterion,
+    name: &str,
+    spaces: &[(usize, usize, Vec<Vec<f64>>, PoseSpace)],
+    mut query: impl FnMut(&PoseSpace, &[f64], &mut Locator),
+) {
+    let mut group = c.benchmark_group(name);
     group
         .sample_size(20)
         .warm_up_time(Duration::from_millis(300))
         .measurement_time(Duration::from_secs(2));
-    for (d, n, points, space) in &spaces {
+    for (d, n, points, space) in spaces {
         let (d, n) = (*d, *n);
         let path = drag_path(points, 4096);
-        let mut kept = Evaluation::default();
         group.throughput(Throughput::Elements(4096));
         group.bench_function(BenchmarkId::new(format!("d{d}"), n), |b| {
             b.iter(|| {
                 let mut locator = Locator::default();
                 for q in path.chunks_exact(d) {
-                    space.evaluate_into(q, &mut locator, &mut kept).unwrap();
-                    black_box(&kept);
+                    query(space, q, &mut locator);
                 }
             })
         });
