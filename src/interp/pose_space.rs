@@ -32,7 +32,8 @@ const FAR_QUERY: f64 = 1e6;
 /// in every coordinate, beyond which a coordinate counts as far.
 #[derive(Clone, Debug)]
 struct FarQueries {
-    centre: Vec<f64>,
+    /// The centre, `dim` values (a fixed array, so the near test needs no bounds check).
+    centre: [f64; MAX_DIM],
     limit: f64,
 }
 
@@ -46,7 +47,10 @@ impl FarQueries {
                 hi[c] = hi[c].max(p[c]);
             }
         }
-        let centre: Vec<f64> = lo.iter().zip(&hi).map(|(l, h)| 0.5 * (l + h)).collect();
+        let mut centre = [0.0; MAX_DIM];
+        for (c, (l, h)) in centre.iter_mut().zip(lo.iter().zip(&hi)) {
+            *c = 0.5 * (l + h);
+        }
         let extent = lo.iter().zip(&hi).map(|(l, h)| h - l).fold(0.0, f64::max);
         Self {
             centre,
@@ -69,7 +73,7 @@ impl FarQueries {
         if !far {
             return (u, 0.0);
         }
-        let dim = u.len();
+        let dim = u.len().min(MAX_DIM);
         let mut moved = 0.0f64;
         for c in 0..dim {
             let (lo, hi) = (self.centre[c] - self.limit, self.centre[c] + self.limit);
