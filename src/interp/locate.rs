@@ -109,9 +109,7 @@ impl Complex {
     }
 
     fn locate_k<const K: usize>(&self, z: &[f64], hint: &mut Locator) -> Landing {
-        // The count of simplices with a constant divisor (`len()` divides by a runtime one).
-        let count = self.simplices.len() / (K + 1);
-        let valid = (hint.simplex as usize) < count;
+        let valid = (hint.simplex as usize) < self.len_k::<K>();
         let start = match hint.batch {
             None if valid => hint.simplex,
             None => self.grid.start(z),
@@ -170,7 +168,7 @@ impl Complex {
         how: BatchStart,
     ) -> Landing {
         let last = hint.simplex;
-        if (last as usize) < self.simplices.len() / (K + 1) {
+        if (last as usize) < self.len_k::<K>() {
             let found = match how {
                 BatchStart::Walk => match self.walk_k::<K>(z, last) {
                     Walk::Inside(s, bary) => Some((s, bary)),
@@ -204,9 +202,16 @@ impl Complex {
         landing
     }
 
+    /// [`Self::len`] for a working dimension `K` known at compile time: a division by a constant
+    /// (`len` divides by the runtime `dim + 1`), for the walk's bounds.
+    #[inline(always)]
+    fn len_k<const K: usize>(&self) -> usize {
+        self.simplices.len() / (K + 1)
+    }
+
     /// Barycentric coordinates of `z` in simplex `s`, for a working dimension `K` known at compile time.
     /// Always inlined: returned through memory, its coordinates were stored one by one and read back
-    /// two at a time, which stalled the load (a fifth of a dragged query's time in the walk).
+    /// two at a time, which stalled the load (a sixth of the walk's time in a drag).
     #[inline(always)]
     fn barycentric_k<const K: usize>(&self, s: usize, z: &[f64]) -> [f64; MAX_DIM + 1] {
         let stride = K + K * K;
@@ -234,7 +239,7 @@ impl Complex {
     #[inline(always)]
     pub(crate) fn walk_k<const K: usize>(&self, z: &[f64], start: u32) -> Walk {
         let mut s = start as usize;
-        let max_steps = 64 + 4 * (self.simplices.len() / (K + 1));
+        let max_steps = 64 + 4 * self.len_k::<K>();
         let mut previous = NONE;
         for _ in 0..max_steps {
             let bary = self.barycentric_k::<K>(s, z);
