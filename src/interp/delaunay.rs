@@ -225,23 +225,41 @@ struct Cell<const W: usize> {
     nbrs: [u32; W],
 }
 
+/// The first slot of `ids` holding `id`, or `W` when none does.
+///
+/// Without branches: the slot of a vertex or neighbour is as good as random, so the early exit of
+/// `position` mispredicted on most of the ridge rotation's searches, its hottest loop. The matches are
+/// gathered into a bit mask and the lowest bit is the first slot, the same answer as `position`.
+#[inline(always)]
+fn first_slot<const W: usize>(ids: &[u32; W], id: u32) -> usize {
+    let mut mask = 0u32;
+    for (j, &x) in ids.iter().enumerate() {
+        mask |= u32::from(x == id) << j;
+    }
+    (mask.trailing_zeros() as usize).min(W)
+}
+
 impl<const W: usize> Cell<W> {
+    #[inline]
     fn infinite_slot(&self) -> Option<usize> {
-        self.verts.iter().position(|&v| v == NONE)
+        let slot = first_slot(&self.verts, NONE);
+        (slot < W).then_some(slot)
     }
 
+    #[inline]
     fn slot_of(&self, v: u32) -> Result<usize, TriangulationError> {
-        self.verts
-            .iter()
-            .position(|&x| x == v)
-            .ok_or(TriangulationError::Internal("vertex not in its cell"))
+        match first_slot(&self.verts, v) {
+            slot if slot < W => Ok(slot),
+            _ => Err(TriangulationError::Internal("vertex not in its cell")),
+        }
     }
 
+    #[inline]
     fn slot_towards(&self, n: u32) -> Result<usize, TriangulationError> {
-        self.nbrs
-            .iter()
-            .position(|&x| x == n)
-            .ok_or(TriangulationError::Internal("neighbour without back link"))
+        match first_slot(&self.nbrs, n) {
+            slot if slot < W => Ok(slot),
+            _ => Err(TriangulationError::Internal("neighbour without back link")),
+        }
     }
 }
 
