@@ -225,18 +225,24 @@ struct Cell<const W: usize> {
     nbrs: [u32; W],
 }
 
-/// The first slot of `ids` holding `id`, or `W` when none does.
-///
-/// Without branches: the slot of a vertex or neighbour is as good as random, so the early exit of
-/// `position` mispredicted on most of the ridge rotation's searches, its hottest loop. The matches are
-/// gathered into a bit mask and the lowest bit is the first slot, the same answer as `position`.
+/// The slots of `ids` holding `id`, one bit each (slot `j` is bit `j`), computed without branches.
 #[inline(always)]
-fn first_slot<const W: usize>(ids: &[u32; W], id: u32) -> usize {
+fn slots_holding<const W: usize>(ids: &[u32; W], id: u32) -> u32 {
     let mut mask = 0u32;
     for (j, &x) in ids.iter().enumerate() {
         mask |= u32::from(x == id) << j;
     }
-    (mask.trailing_zeros() as usize).min(W)
+    mask
+}
+
+/// The first slot of `ids` holding `id`, or `W` when none does.
+///
+/// Without branches: the slot of a vertex or neighbour is as good as random, so the early exit of
+/// `position` mispredicted on most of the ridge rotation's searches, its hottest loop. The lowest bit
+/// of [`slots_holding`] is the first slot, the same answer as `position`.
+#[inline(always)]
+fn first_slot<const W: usize>(ids: &[u32; W], id: u32) -> usize {
+    (slots_holding(ids, id).trailing_zeros() as usize).min(W)
 }
 
 impl<const W: usize> Cell<W> {
@@ -622,8 +628,14 @@ impl<'a, const K: usize, const W: usize> Builder<'a, K, W> {
         // boundary facet is reached. New cells keep the slot layout of their old cell until oriented.
         for &(new, c, i) in &created {
             let i = i as usize;
-            for m in 0..W {
-                if m == i || self.cells[new as usize].nbrs[m] != NONE {
+            // The facets not yet linked, lowest slot first. During this cell's turn only its own
+            // rotations link its facets, so the set is known up front (a test per slot mispredicted
+            // on about half of them); the test inside stays, and is all but always false.
+            let mut unlinked = slots_holding(&self.cells[new as usize].nbrs, NONE) & !(1 << i);
+            while unlinked != 0 {
+                let m = unlinked.trailing_zeros() as usize;
+                unlinked &= unlinked - 1;
+                if self.cells[new as usize].nbrs[m] != NONE {
                     continue;
                 }
                 // By reference, not copied: the loop only reads cells until it links the pair.
