@@ -12,6 +12,7 @@
 
 use super::complex::Complex;
 use super::locate::{Landing, MAX_DIM};
+use super::network::odd_even_sort;
 use super::pose_space::is_partition;
 use super::weights::rescale_to_one;
 
@@ -160,21 +161,6 @@ fn sorted_slots_n<const N: usize>(verts: &[u32]) -> [u64; MAX_DIM + 1] {
     let mut out = [u64::MAX; MAX_DIM + 1];
     out[..N].copy_from_slice(&keys);
     out
-}
-
-/// Sorts a handful of keys with odd-even transposition: `N` rounds of compare-exchanges of
-/// neighbours, each a minimum and a maximum, so no branch depends on the keys.
-#[inline(always)]
-fn odd_even_sort<const N: usize>(keys: &mut [u64; N]) {
-    for round in 0..N {
-        let mut i = round & 1;
-        while i + 1 < N {
-            let (a, b) = (keys[i], keys[i + 1]);
-            keys[i] = a.min(b);
-            keys[i + 1] = a.max(b);
-            i += 2;
-        }
-    }
 }
 
 #[cfg(test)]

@@ -10,6 +10,7 @@
 //! cells is split once and identically for both, so the weights agree across it.
 
 use super::delaunay::{NONE, Triangulation};
+use super::network::sort_ids;
 use super::parallel;
 use super::predicates::MAX_ORDER;
 use rustc_hash::FxHashMap;
@@ -45,7 +46,7 @@ impl CellList {
         let start = self.members.len();
         self.members.extend(ids);
         let cell = &mut self.members[start..];
-        cell.sort_unstable();
+        sort_ids(cell);
         let mut kept = 0;
         for i in 0..cell.len() {
             if i == 0 || cell[i] != cell[kept - 1] {
@@ -124,7 +125,7 @@ pub(crate) fn symmetric_subdivision(
                 .iter()
                 .map(|&s| {
                     let mut v = tri.simplex(s as usize).to_vec();
-                    v.sort_unstable();
+                    sort_ids(&mut v);
                     v
                 })
                 .collect();

@@ -7,6 +7,7 @@ use super::delaunay::{NONE, Triangulation};
 use super::grid::StartGrid;
 use super::locate::MAX_DIM;
 use super::nearest::HullPoints;
+use super::network::sort_ids;
 use super::parallel;
 use rustc_hash::FxHashMap;
 
@@ -370,7 +371,7 @@ impl Complex {
                         len += 1;
                     }
                 }
-                ridge[..len].sort_unstable();
+                sort_ids(&mut ridge[..len]);
                 if let Some((g, gj)) = open.remove(&ridge) {
                     hull.ridge_neighbors[f * w + j] = g;
                     hull.ridge_neighbors[g as usize * w + gj as usize] = f as u32;
@@ -550,7 +551,7 @@ fn facet_adjacency(simplices: &[u32], dim: usize) -> Result<Vec<u32>, Inconsiste
         let v = &simplices[s * w..(s + 1) * w];
         for i in 0..w {
             let mut facet: Vec<u32> = (0..w).filter(|&j| j != i).map(|j| v[j]).collect();
-            facet.sort_unstable();
+            sort_ids(&mut facet);
             if let Some((t, ti)) = open.remove(&facet) {
                 if neighbors[t as usize * w + ti as usize] != NONE {
                     return Err(Inconsistent);

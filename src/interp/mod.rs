@@ -19,6 +19,7 @@ mod fill;
 mod grid;
 mod locate;
 mod nearest;
+mod network;
 mod options;
 mod parallel;
 mod pose_space;
