@@ -638,24 +638,26 @@ impl<'a, const K: usize, const W: usize> Builder<'a, K, W> {
                 if self.cells[new as usize].nbrs[m] != NONE {
                     continue;
                 }
-                // By reference, not copied: the loop only reads cells until it links the pair.
-                let old = &self.cells[c as usize];
-                let (mut cur, mut e, mut f) = (c, old.verts[m], old.verts[i]);
+                // The rotation carries the slots of `e` and `f` in the current cell rather than the
+                // vertices: in the first cell they are `m` and `i`, and after a step `f`'s new slot
+                // is the one facing the cell left behind, so each step searches one slot of a
+                // vertex and one of a neighbour, and a rotation that ends at once searches none.
+                let (mut cur, mut slot_e, mut slot_f) = (c, m, i);
                 let mut steps = 0;
                 loop {
+                    // By reference, not copied: the loop only reads cells until it links the pair.
                     let cell = &self.cells[cur as usize];
-                    let slot_e = cell.slot_of(e)?;
                     let next = cell.nbrs[slot_e];
                     if self.mark[next as usize] != in_conflict {
                         let other = self.new_at[cur as usize][slot_e];
-                        let slot_f = cell.slot_of(f)?;
                         self.cells[new as usize].nbrs[m] = other;
                         self.cells[other as usize].nbrs[slot_f] = new;
                         break;
                     }
+                    let f = cell.verts[slot_f];
                     let next_cell = &self.cells[next as usize];
-                    let g = next_cell.verts[next_cell.slot_towards(cur)?];
-                    (cur, e, f) = (next, f, g);
+                    (slot_e, slot_f) = (next_cell.slot_of(f)?, next_cell.slot_towards(cur)?);
+                    cur = next;
                     steps += 1;
                     if steps > self.alive.len() {
                         return Err(TriangulationError::Internal("ridge rotation does not end"));
