@@ -12,7 +12,7 @@
 use super::delaunay::{NONE, Triangulation};
 use super::network::sort_ids;
 use super::parallel;
-use super::predicates::MAX_ORDER;
+use super::predicates::{MAX_ORDER, larger};
 use rustc_hash::FxHashMap;
 
 /// Relative tolerance below which a lifted determinant counts as "co-spherical".
@@ -185,7 +185,7 @@ fn circumspheres_k<const K: usize>(
             for c in 0..K {
                 let e = p[c] - origin[c];
                 norm2 += e * e;
-                edge_max = edge_max.max(e.abs());
+                edge_max = larger(edge_max, e.abs());
             }
             r[j - 1] = norm2;
         }
@@ -196,7 +196,8 @@ fn circumspheres_k<const K: usize>(
             r2 += x * x;
         }
         out[K] = r2;
-        let inv_max = inv.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        // `larger`, not `f64::max`: the maps were checked finite, so no NaN needs handling.
+        let inv_max = inv.iter().fold(0.0f64, |m, x| larger(m, x.abs()));
         let condition = edge_max * inv_max * K as f64;
         out[K + 1] = if condition.is_finite() && condition < 1e6 && r2 > 0.0 {
             1.0

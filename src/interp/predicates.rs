@@ -323,7 +323,7 @@ fn relative_input_error(columns: usize, extra: usize) -> f64 {
 
 /// The larger of two non-negative numbers (no NaN handling, unlike `f64::max`).
 #[inline(always)]
-fn larger(a: f64, b: f64) -> f64 {
+pub(crate) fn larger(a: f64, b: f64) -> f64 {
     if b > a { b } else { a }
 }
 
