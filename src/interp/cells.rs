@@ -9,6 +9,7 @@
 //! of its face, so `Σ w_i x_i = q` still holds and every weight stays in `[0, 1]`. A face shared by two
 //! cells is split once and identically for both, so the weights agree across it.
 
+use super::complex::fill_affine_maps;
 use super::delaunay::{NONE, Triangulation};
 use super::network::sort_ids;
 use super::parallel;
@@ -84,19 +85,42 @@ pub(crate) struct Subdivision {
     pub cell_of_simplex: Vec<u32>,
 }
 
+/// Per simplex of a triangulation, a bit per neighbour slot of a later neighbour whose vertices are
+/// co-spherical with it: what [`symmetric_subdivision`] merges.
+pub(crate) struct Screen(Vec<u16>);
+
+/// The barycentric maps of `tri` (see [`super::complex::affine_maps`]) and its co-spherical
+/// [`Screen`], in one parallel pass: each core computes the maps of its share of the simplices and
+/// then screens the same simplices with them, while they are in its cache, so the build starts one
+/// thread for both. `points` holds the `tri.dim` coordinates of each sample.
+pub(crate) fn maps_and_screen(tri: &Triangulation, points: &[f64]) -> (Vec<f64>, Screen) {
+    let k = tri.dim;
+    let stride = k + k * k;
+    let mut affine = vec![0.0; tri.len() * stride];
+    let mut cospherical = vec![0u16; tri.len()];
+    parallel::fill_chunks2(
+        &mut affine,
+        stride,
+        &mut cospherical,
+        1,
+        |first, maps, bits| {
+            fill_affine_maps(points, k, &tri.simplices, first, maps);
+            screen_share(tri, points, first, maps, bits);
+        },
+    );
+    (affine, Screen(cospherical))
+}
+
 /// Merges co-spherical simplices of `tri` into cells and splits the non-simplicial ones symmetrically.
-/// `points` holds the `tri.dim` coordinates of each sample.
-///
-/// `affine` holds the barycentric maps of `tri` (see [`super::complex::affine_maps`]); their inverses give
-/// the circumspheres that screen out most non-co-spherical neighbours cheaply.
+/// `points` holds the `tri.dim` coordinates of each sample; `screen` comes from [`maps_and_screen`].
 pub(crate) fn symmetric_subdivision(
     tri: &Triangulation,
     points: &[f64],
-    affine: &[f64],
+    screen: Screen,
 ) -> Subdivision {
     let k = tri.dim;
     let n_samples = (points.len() / k) as u32;
-    let groups = cospherical_groups(tri, points, affine);
+    let groups = cospherical_groups(tri, screen);
     let mut splitter = Splitter {
         dim: k,
         points,
@@ -139,9 +163,9 @@ pub(crate) fn symmetric_subdivision(
     out
 }
 
-/// Circumspheres of the simplices `first..` (as many as `out` holds) from their barycentric maps: `k`
-/// center coordinates, the squared radius, and 1 or 0 for whether the map is well-conditioned enough
-/// to trust (stride `k + 2`).
+/// Circumspheres of the simplices `first..` (as many as `out` holds) from their barycentric maps
+/// `affine` (those simplices' only): `k` center coordinates, the squared radius, and 1 or 0 for
+/// whether the map is well-conditioned enough to trust (stride `k + 2`).
 fn circumspheres(
     tri: &Triangulation,
     points: &[f64],
@@ -173,10 +197,9 @@ fn circumspheres_k<const K: usize>(
     let stride = K + K * K;
     let mut r = [0.0f64; K];
     for (i, out) in spheres.chunks_exact_mut(K + 2).enumerate() {
-        let s = first + i;
-        let block = &affine[s * stride..(s + 1) * stride];
+        let block = &affine[i * stride..(i + 1) * stride];
         let (origin, inv) = block.split_at(K);
-        let v = tri.simplex(s);
+        let v = tri.simplex(first + i);
         // 2 E^T x = r with r_j = |v_j - v_0|^2, so x = E^-T r / 2.
         let mut edge_max = 0.0f64;
         for j in 1..=K {
@@ -207,9 +230,61 @@ fn circumspheres_k<const K: usize>(
     }
 }
 
-/// Groups the simplices of `tri` into Delaunay cells: neighbours whose vertices are co-spherical.
-fn cospherical_groups(tri: &Triangulation, points: &[f64], affine: &[f64]) -> Groups {
+/// The [`Screen`] bits of the simplices `first..` of `tri` (as many as `share` holds) from their
+/// barycentric maps `affine` (those simplices' only). The test is independent per pair, so each core
+/// screens its own share; a share computes the circumspheres of its own simplices, the only ones it
+/// screens with.
+fn screen_share(
+    tri: &Triangulation,
+    points: &[f64],
+    first: usize,
+    affine: &[f64],
+    share: &mut [u16],
+) {
     let k = tri.dim;
+    let p = |v: u32| &points[v as usize * k..(v as usize + 1) * k];
+    let mut spheres = vec![0.0; share.len() * (k + 2)];
+    circumspheres(tri, points, affine, first, &mut spheres);
+    let mut refs: [&[f64]; MAX_ORDER] = [&[]; MAX_ORDER];
+    for (i, bits) in share.iter_mut().enumerate() {
+        let s = first + i;
+        for (slot, &t) in tri.neighbors_of(s).iter().enumerate() {
+            if t == NONE || (t as usize) < s {
+                continue;
+            }
+            let simplex = tri.simplex(s);
+            let Some(back) = tri
+                .neighbors_of(t as usize)
+                .iter()
+                .position(|&x| x == s as u32)
+            else {
+                continue;
+            };
+            let opposite = tri.simplex(t as usize)[back];
+            // Cheap screen: clearly off the circumsphere of a well-shaped simplex.
+            let sphere = &spheres[i * (k + 2)..(i + 1) * (k + 2)];
+            if sphere[k + 1] == 1.0 {
+                let q = p(opposite);
+                let d2: f64 = (0..k).map(|c| (q[c] - sphere[c]).powi(2)).sum();
+                let r2 = sphere[k];
+                if (d2 - r2).abs() > 1e-6 * r2 {
+                    continue;
+                }
+            }
+            for (j, &v) in simplex.iter().enumerate() {
+                refs[j] = p(v);
+            }
+            if relative_lifted_det(&refs[..=k], p(opposite)) <= COSPHERICAL_TOLERANCE {
+                *bits |= 1 << slot;
+            }
+        }
+    }
+}
+
+/// Groups the simplices of `tri` into Delaunay cells: neighbours whose vertices are co-spherical, as
+/// `screen` marks them (merged in sequence).
+fn cospherical_groups(tri: &Triangulation, screen: Screen) -> Groups {
+    let cospherical = screen.0;
     let mut parent: Vec<u32> = (0..tri.len() as u32).collect();
     fn find(parent: &mut [u32], mut x: u32) -> u32 {
         while parent[x as usize] != x {
@@ -218,49 +293,6 @@ fn cospherical_groups(tri: &Triangulation, points: &[f64], affine: &[f64]) -> Gr
         }
         x
     }
-    let p = |v: u32| &points[v as usize * k..(v as usize + 1) * k];
-    // Per simplex, a bit per neighbour slot of a later neighbour that is co-spherical with it (the
-    // test is independent per pair, so it runs on every core; the merging below is sequential). Each
-    // share first computes the circumspheres of its own simplices, the only ones it screens with.
-    let mut cospherical = vec![0u16; tri.len()];
-    parallel::fill_chunks(&mut cospherical, 1, |first, share| {
-        let mut spheres = vec![0.0; share.len() * (k + 2)];
-        circumspheres(tri, points, affine, first, &mut spheres);
-        let mut refs: [&[f64]; MAX_ORDER] = [&[]; MAX_ORDER];
-        for (i, bits) in share.iter_mut().enumerate() {
-            let s = first + i;
-            for (slot, &t) in tri.neighbors_of(s).iter().enumerate() {
-                if t == NONE || (t as usize) < s {
-                    continue;
-                }
-                let simplex = tri.simplex(s);
-                let Some(back) = tri
-                    .neighbors_of(t as usize)
-                    .iter()
-                    .position(|&x| x == s as u32)
-                else {
-                    continue;
-                };
-                let opposite = tri.simplex(t as usize)[back];
-                // Cheap screen: clearly off the circumsphere of a well-shaped simplex.
-                let sphere = &spheres[i * (k + 2)..(i + 1) * (k + 2)];
-                if sphere[k + 1] == 1.0 {
-                    let q = p(opposite);
-                    let d2: f64 = (0..k).map(|c| (q[c] - sphere[c]).powi(2)).sum();
-                    let r2 = sphere[k];
-                    if (d2 - r2).abs() > 1e-6 * r2 {
-                        continue;
-                    }
-                }
-                for (j, &v) in simplex.iter().enumerate() {
-                    refs[j] = p(v);
-                }
-                if relative_lifted_det(&refs[..=k], p(opposite)) <= COSPHERICAL_TOLERANCE {
-                    *bits |= 1 << slot;
-                }
-            }
-        }
-    });
     for (s, &bits) in cospherical.iter().enumerate() {
         if bits == 0 {
             continue;
@@ -555,8 +587,8 @@ mod tests {
     fn subdivide(points: &[f64], dim: usize) -> Subdivision {
         let pr = lexicographic_priority(points, dim);
         let tri = triangulate(points, dim, &pr).unwrap_or_else(|e| panic!("{e:?}"));
-        let affine = crate::interp::complex::affine_maps(points, dim, &tri.simplices);
-        symmetric_subdivision(&tri, points, &affine)
+        let (_, screen) = maps_and_screen(&tri, points);
+        symmetric_subdivision(&tri, points, screen)
     }
 
     #[test]
@@ -610,8 +642,8 @@ mod tests {
             "{} simplices",
             tri.len()
         );
-        let affine = crate::interp::complex::affine_maps(&pts, 3, &tri.simplices);
-        let sub = symmetric_subdivision(&tri, &pts, &affine);
+        let (_, screen) = maps_and_screen(&tri, &pts);
+        let sub = symmetric_subdivision(&tri, &pts, screen);
         assert_eq!(sub.cells.len(), (side - 1) * (side - 1) * (side - 1));
         assert!(sub.cells.iter().all(|cell| cell.len() == 8));
     }

@@ -406,41 +406,58 @@ impl Complex {
 /// Per simplex: its first vertex (`dim` values) and the row-major inverse of its edge matrix (columns
 /// `v_j - v_0`), so that barycentric coordinate `j >= 1` of `z` is row `j - 1` times `z - v_0`.
 pub(crate) fn affine_maps(coords: &[f64], dim: usize, simplices: &[u32]) -> Vec<f64> {
+    let stride = dim + dim * dim;
+    let mut affine = vec![0.0; simplices.len() / (dim + 1) * stride];
+    parallel::fill_chunks(&mut affine, stride, |first, share| {
+        fill_affine_maps(coords, dim, simplices, first, share);
+    });
+    affine
+}
+
+/// The barycentric maps of the simplices `first..` of `simplices` (as many as `share` holds, laid out
+/// as in [`affine_maps`]): one core's share of them.
+pub(crate) fn fill_affine_maps(
+    coords: &[f64],
+    dim: usize,
+    simplices: &[u32],
+    first: usize,
+    share: &mut [f64],
+) {
     match dim {
-        1 => affine_maps_k::<1>(coords, simplices),
-        2 => affine_maps_k::<2>(coords, simplices),
-        3 => affine_maps_k::<3>(coords, simplices),
-        4 => affine_maps_k::<4>(coords, simplices),
-        5 => affine_maps_k::<5>(coords, simplices),
-        6 => affine_maps_k::<6>(coords, simplices),
-        7 => affine_maps_k::<7>(coords, simplices),
-        _ => affine_maps_k::<8>(coords, simplices),
+        1 => fill_affine_maps_k::<1>(coords, simplices, first, share),
+        2 => fill_affine_maps_k::<2>(coords, simplices, first, share),
+        3 => fill_affine_maps_k::<3>(coords, simplices, first, share),
+        4 => fill_affine_maps_k::<4>(coords, simplices, first, share),
+        5 => fill_affine_maps_k::<5>(coords, simplices, first, share),
+        6 => fill_affine_maps_k::<6>(coords, simplices, first, share),
+        7 => fill_affine_maps_k::<7>(coords, simplices, first, share),
+        _ => fill_affine_maps_k::<8>(coords, simplices, first, share),
     }
 }
 
-fn affine_maps_k<const K: usize>(coords: &[f64], simplices: &[u32]) -> Vec<f64> {
+fn fill_affine_maps_k<const K: usize>(
+    coords: &[f64],
+    simplices: &[u32],
+    first: usize,
+    share: &mut [f64],
+) {
     let stride = K + K * K;
-    let count = simplices.len() / (K + 1);
-    let mut affine = vec![0.0; count * stride];
-    parallel::fill_chunks(&mut affine, stride, |first, share| {
-        let vertices = simplices.chunks_exact(K + 1).skip(first);
-        for (block, v) in share.chunks_exact_mut(stride).zip(vertices) {
-            let origin = &coords[v[0] as usize * K..(v[0] as usize + 1) * K];
-            let (head, inverse) = block.split_at_mut(K);
-            head.copy_from_slice(origin);
-            let mut e = [[0.0f64; K]; K];
-            for j in 1..=K {
-                let p = &coords[v[j] as usize * K..(v[j] as usize + 1) * K];
-                for c in 0..K {
-                    e[c][j - 1] = p[c] - origin[c];
-                }
-            }
-            for (out, row) in inverse.chunks_exact_mut(K).zip(invert(e)) {
-                out.copy_from_slice(&row);
+    let vertices = simplices.chunks_exact(K + 1).skip(first);
+    for (block, v) in share.chunks_exact_mut(stride).zip(vertices) {
+        let origin = &coords[v[0] as usize * K..(v[0] as usize + 1) * K];
+        let (head, inverse) = block.split_at_mut(K);
+        head.copy_from_slice(origin);
+        let mut e = [[0.0f64; K]; K];
+        for j in 1..=K {
+            let p = &coords[v[j] as usize * K..(v[j] as usize + 1) * K];
+            for c in 0..K {
+                e[c][j - 1] = p[c] - origin[c];
             }
         }
-    });
-    affine
+        for (out, row) in inverse.chunks_exact_mut(K).zip(invert(e)) {
+            out.copy_from_slice(&row);
+        }
+    }
 }
 
 /// Per simplex, the bound [`Complex::unique`]: `G_s · D · (1e-9 + 1e-10 · G · D)`, with `D` the diagonal

@@ -47,6 +47,44 @@ where
     });
 }
 
+/// [`fill_chunks`] for two outputs of the same items at once, `stride_a` values per item in `a` and
+/// `stride_b` in `b`: `fill(first_item, share_a, share_b)` gets the same items' shares of both, so a
+/// step that needs the first output of its items can follow on the same core without a second start.
+/// Outputs of different item counts are filled on the calling thread in one call.
+pub(crate) fn fill_chunks2<A, B, F>(
+    a: &mut [A],
+    stride_a: usize,
+    b: &mut [B],
+    stride_b: usize,
+    fill: F,
+) where
+    A: Send,
+    B: Send,
+    F: Fn(usize, &mut [A], &mut [B]) + Sync,
+{
+    let items = a.len() / stride_a.max(1);
+    let threads = threads_for(items);
+    if threads <= 1 || b.len() / stride_b.max(1) != items {
+        fill(0, a, b);
+        return;
+    }
+    let per = items.div_ceil(threads);
+    let fill = &fill;
+    std::thread::scope(|scope| {
+        let mut shares = a
+            .chunks_mut(per * stride_a)
+            .zip(b.chunks_mut(per * stride_b))
+            .enumerate();
+        let head = shares.next();
+        for (i, (share_a, share_b)) in shares {
+            scope.spawn(move || fill(i * per, share_a, share_b));
+        }
+        if let Some((_, (share_a, share_b))) = head {
+            fill(0, share_a, share_b);
+        }
+    });
+}
+
 /// Runs `a` and `b`, on two threads when `concurrently` (and a second core exists), and returns both
 /// results; a panic in either is passed on as it was.
 ///
@@ -101,6 +139,31 @@ mod tests {
             .err()
             .and_then(|p| p.downcast_ref::<&str>().map(|s| s.to_string()));
         assert_eq!(message.as_deref(), Some("grid"));
+    }
+
+    #[test]
+    fn both_outputs_get_the_same_items_shares() {
+        for items in [0, 1, 100, MIN_PARALLEL_ITEMS, 3 * MIN_PARALLEL_ITEMS + 7] {
+            let mut a = vec![0usize; items * 3];
+            let mut b = vec![0usize; items];
+            fill_chunks2(&mut a, 3, &mut b, 1, |first, share_a, share_b| {
+                assert_eq!(share_a.len(), share_b.len() * 3, "{items} items");
+                for (j, v) in share_a.iter_mut().enumerate() {
+                    *v = first * 3 + j + 1;
+                }
+                for (j, v) in share_b.iter_mut().enumerate() {
+                    *v = first + j + 1;
+                }
+            });
+            assert!(
+                a.iter().enumerate().all(|(i, &v)| v == i + 1),
+                "{items} items"
+            );
+            assert!(
+                b.iter().enumerate().all(|(i, &v)| v == i + 1),
+                "{items} items"
+            );
+        }
     }
 
     #[test]

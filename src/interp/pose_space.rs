@@ -2,8 +2,8 @@
 
 use super::affine::AffineFrame;
 use super::blend::Blend;
-use super::cells::symmetric_subdivision;
-use super::complex::{Complex, affine_maps};
+use super::cells::{maps_and_screen, symmetric_subdivision};
+use super::complex::Complex;
 use super::delaunay::{NONE, TriangulationError, lexicographic_priority, triangulate};
 use super::error::{BuildError, QueryError};
 use super::locate::{Locator, MAX_DIM};
@@ -215,7 +215,7 @@ impl PoseSpace {
                 }
                 TriangulationError::Internal(what) => BuildError::Internal(what.into()),
             })?;
-            let affine = affine_maps(&working, k, &tri.simplices);
+            let (affine, screen) = maps_and_screen(&tri, &working);
             let map = k + k * k;
             if let Some(bad) = affine
                 .chunks_exact(map)
@@ -228,7 +228,7 @@ impl PoseSpace {
                 samples.sort_unstable();
                 return Err(BuildError::Degenerate { samples });
             }
-            let sub = symmetric_subdivision(&tri, &working, &affine);
+            let sub = symmetric_subdivision(&tri, &working, screen);
             Some(Complex::new(&working, k, &tri, affine, sub))
         };
         let space = Self {
