@@ -190,17 +190,18 @@ impl Complex {
             unique: Vec::new(),
             slot_order: Vec::new(),
         };
-        // The start grid needs only the vertices and simplices: for a large complex it is built on a
-        // second core while this one bounds the unique landings, builds the hull and sorts each
-        // simplex's slots (the grid is the longer of the two sides, by about as much as the sort).
+        // For a large complex the hull is built on a second core while this one builds the start
+        // grid, bounds the unique landings and sorts each simplex's slots (timed at d = 6, N = 50:
+        // hull 1.0-1.1 ms; grid 1.0-1.2 ms before its fill lost its branches, unique bounds
+        // 0.15 ms, slot orders 0.06 ms).
         let concurrently = parallel::threads_for(complex.len()) > 1;
-        let (grid, (unique, hull, slot_order)) = parallel::join(
+        let (hull, (grid, unique, slot_order)) = parallel::join(
             concurrently,
-            || complex.build_grid(),
+            || complex.build_hull(),
             || {
                 let unique = unique_bounds(&complex.coords, dim, &complex.affine);
                 let orders = slot_orders(&complex.simplices, dim + 1);
-                (unique, complex.build_hull(), orders)
+                (complex.build_grid(), unique, orders)
             },
         );
         complex.unique = unique;
@@ -305,6 +306,13 @@ impl Complex {
             vertex_facet: vec![NONE; self.coords.len() / k],
             ..Hull::default()
         };
+        // Room for every facet up front: growing the four arrays facet by facet copied them over
+        // and over.
+        let facets = self.neighbors.iter().filter(|&&n| n == NONE).count();
+        hull.facets.reserve_exact(facets);
+        hull.normals.reserve_exact(facets * k);
+        hull.offsets.reserve_exact(facets);
+        hull.projection.reserve_exact(facets * w);
         let mut grad = vec![0.0; k];
         let mut grad_j = vec![0.0; k];
         for s in 0..self.len() {

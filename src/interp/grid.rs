@@ -70,24 +70,34 @@ impl StartGrid {
                 *digit = 0;
             }
         }
-        let mut queue: Vec<u32> = (0..count as u32)
-            .filter(|&i| cells[i as usize] != EMPTY)
-            .collect();
-        queue.reserve(count - queue.len());
+        //
+        // Without branches on the cells: whether a neighbour is empty is as good as random, and the
+        // tests mispredicted on every few. A neighbour past the grid's edge is the cell itself (never
+        // empty), and every neighbour is written to the queue's next place, which only an empty one
+        // keeps; the queue has one place more than the grid for the last of those writes.
+        let mut queue = vec![0u32; count + 1];
+        let mut len = 0;
+        for i in 0..count {
+            if cells[i] != EMPTY {
+                queue[len] = i as u32;
+                len += 1;
+            }
+        }
         let mut head = 0;
-        while let Some(&next) = queue.get(head) {
+        while head < len {
+            let i = queue[head] as usize;
             head += 1;
-            let i = next as usize;
+            let simplex = cells[i];
             let mut stride = 1usize;
             for c in 0..dim {
                 let along = digits[i * dim + c] as usize;
-                if along > 0 && cells[i - stride] == EMPTY {
-                    cells[i - stride] = cells[i];
-                    queue.push((i - stride) as u32);
-                }
-                if along + 1 < side && cells[i + stride] == EMPTY {
-                    cells[i + stride] = cells[i];
-                    queue.push((i + stride) as u32);
+                let lower = if along > 0 { i - stride } else { i };
+                let upper = if along + 1 < side { i + stride } else { i };
+                for next in [lower, upper] {
+                    let empty = cells[next] == EMPTY;
+                    cells[next] = if empty { simplex } else { cells[next] };
+                    queue[len] = next as u32;
+                    len += usize::from(empty);
                 }
                 stride *= side;
             }
