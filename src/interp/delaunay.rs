@@ -286,8 +286,6 @@ struct Builder<'a, const K: usize, const W: usize> {
     stack: Vec<u32>,
     conflicts: Vec<u32>,
     boundary: Vec<(u32, u32)>,
-    /// During an insertion: the new cell built on each boundary facet `(cell, slot)` of the cavity.
-    new_at: Vec<[u32; W]>,
     created: Vec<(u32, u32, u32)>,
 }
 
@@ -312,7 +310,6 @@ impl<'a, const K: usize, const W: usize> Builder<'a, K, W> {
             stack: Vec::new(),
             conflicts: Vec::new(),
             boundary: Vec::new(),
-            new_at: Vec::new(),
             created: Vec::new(),
         }
     }
@@ -353,7 +350,6 @@ impl<'a, const K: usize, const W: usize> Builder<'a, K, W> {
             self.cells.push(cell);
             self.alive.push(true);
             self.mark.push(0);
-            self.new_at.push([NONE; W]);
             c
         }
     }
@@ -620,7 +616,10 @@ impl<'a, const K: usize, const W: usize> Builder<'a, K, W> {
             self.cells[new as usize].nbrs[i] = outside;
             let back = self.cells[outside as usize].slot_towards(c)?;
             self.cells[outside as usize].nbrs[back] = new;
-            self.new_at[c as usize][i] = new;
+            // The dying cell now points across its boundary facet to the new cell rather than the
+            // old neighbour outside: the ridge rotation below stops at a neighbour not in conflict
+            // (a new cell's mark is never the cavity's) and takes it as the cell it links.
+            self.cells[c as usize].nbrs[i] = new;
             created.push((new, c, i as u32));
         }
         // Join the new cells to each other: the neighbour across the facet of a new cell that omits
@@ -649,7 +648,7 @@ impl<'a, const K: usize, const W: usize> Builder<'a, K, W> {
                     let cell = &self.cells[cur as usize];
                     let next = cell.nbrs[slot_e];
                     if self.mark[next as usize] != in_conflict {
-                        let other = self.new_at[cur as usize][slot_e];
+                        let other = next;
                         self.cells[new as usize].nbrs[m] = other;
                         self.cells[other as usize].nbrs[slot_f] = new;
                         break;
