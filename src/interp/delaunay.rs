@@ -637,10 +637,13 @@ impl<'a, const K: usize, const W: usize> Builder<'a, K, W> {
                 if self.cells[new as usize].nbrs[m] != NONE {
                     continue;
                 }
-                // The rotation carries the slots of `e` and `f` in the current cell rather than the
-                // vertices: in the first cell they are `m` and `i`, and after a step `f`'s new slot
-                // is the one facing the cell left behind, so each step searches one slot of a
-                // vertex and one of a neighbour, and a rotation that ends at once searches none.
+                // The ridge is the current cell's vertices but the two in `slot_e` and `slot_f`;
+                // each step crosses the facet opposite `slot_e`. The rotation carries those two
+                // slots rather than their vertices: in the first cell they are `m` and `i`; in the
+                // next, the vertex of `slot_f` is the one to cross (its slot is searched) and the
+                // cell's own vertex off the ridge sits in the slot facing the cell left behind. So a
+                // step searches one vertex slot and one neighbour slot, and a rotation that ends in
+                // its first cell searches none.
                 let (mut cur, mut slot_e, mut slot_f) = (c, m, i);
                 let mut steps = 0;
                 loop {
@@ -648,9 +651,9 @@ impl<'a, const K: usize, const W: usize> Builder<'a, K, W> {
                     let cell = &self.cells[cur as usize];
                     let next = cell.nbrs[slot_e];
                     if self.mark[next as usize] != in_conflict {
-                        let other = next;
-                        self.cells[new as usize].nbrs[m] = other;
-                        self.cells[other as usize].nbrs[slot_f] = new;
+                        // The new cell on this boundary facet (see above).
+                        self.cells[new as usize].nbrs[m] = next;
+                        self.cells[next as usize].nbrs[slot_f] = new;
                         break;
                     }
                     let f = cell.verts[slot_f];
