@@ -27,23 +27,10 @@ where
     T: Send,
     F: Fn(usize, &mut [T]) + Sync,
 {
-    let items = out.len() / stride.max(1);
-    let threads = threads_for(items);
-    if threads <= 1 {
-        fill(0, out);
-        return;
-    }
-    let per = items.div_ceil(threads);
-    let fill = &fill;
-    std::thread::scope(|scope| {
-        let mut shares = out.chunks_mut(per * stride).enumerate();
-        let head = shares.next();
-        for (i, share) in shares {
-            scope.spawn(move || fill(i * per, share));
-        }
-        if let Some((_, share)) = head {
-            fill(0, share);
-        }
+    // [`fill_chunks2`] with a second output of nothing per item (a `Vec<()>` allocates nothing).
+    let mut nothing = vec![(); out.len() / stride.max(1)];
+    fill_chunks2(out, stride, &mut nothing, 1, |first, share, _| {
+        fill(first, share)
     });
 }
 
