@@ -31,10 +31,9 @@ const UNIT_ROUNDOFF: f64 = f64::EPSILON * 0.5;
 /// `|det(A + D) - det(A)| <= prod(|a_i| + |d_i|) - prod |a_i|` in Euclidean row norms (Hadamard);
 /// max-norms times `sqrt(N)` bound those.
 ///
-/// Orders up to [`EXPANSION_MAX_ORDER`] are expanded by minors over column subsets instead, and orders
-/// 4 and 5 by straight-line Laplace expansions ([`laplace4_det_sign`], [`laplace5_det_sign`]); there
-/// `input_rel` bounds the input error as a relative error of the permanent (see
-/// [`expansion_det_sign`]) and the row bounds are not used.
+/// Orders up to 5 are expanded instead, straight-line code with no division ([`laplace2_det_sign`]
+/// to [`laplace5_det_sign`]); there `input_rel` bounds the input error as a relative error of the
+/// permanent (see [`certified_sign`]) and the row bounds are not used.
 #[inline]
 fn filtered_det_sign<const N: usize>(
     m: &mut [[f64; N]; N],
@@ -42,8 +41,23 @@ fn filtered_det_sign<const N: usize>(
     row_err: &[f64; N],
     input_rel: f64,
 ) -> Option<Sign> {
-    if N <= EXPANSION_MAX_ORDER {
-        return expansion_det_sign(m, input_rel);
+    if N == 1 {
+        // One entry, rounded only on input.
+        return certified_sign(m[0][0], m[0][0].abs(), 0.0, input_rel);
+    }
+    if N == 2 || N == 3 {
+        let mut a = [[0.0f64; 3]; 3];
+        for i in 0..N {
+            for j in 0..N {
+                a[i][j] = m[i][j];
+            }
+        }
+        return if N == 2 {
+            let a2 = std::array::from_fn(|i| std::array::from_fn(|j| a[i][j]));
+            laplace2_det_sign(&a2, input_rel)
+        } else {
+            laplace3_det_sign(&a, input_rel)
+        };
     }
     if N == 4 || N == 5 {
         let mut a = [[0.0f64; 5]; 5];
@@ -253,64 +267,6 @@ fn hadamard(n: usize) -> f64 {
         8 => 4096.0,
         9 => 19683.0,
         _ => (n as f64).powf(0.5 * n as f64) * (1.0 + 1e-12),
-    }
-}
-
-/// Largest order whose determinant is expanded by minors over column subsets ([`expansion_det_sign`]);
-/// orders 4 and 5 have straight-line Laplace expansions ([`laplace4_det_sign`],
-/// [`laplace5_det_sign`]), larger ones are eliminated. Measured on the build benchmark (AMD EPYC VM):
-/// with 3, d = 3, N = 1000 took 11.2 ms against 11.7 ms with 4 and 12.2 ms with elimination
-/// throughout; at d = 4, N = 200 the subset expansion at 4 gained nothing and at 5 lost (12.0 against
-/// 9.3 ms). The Laplace forms then took d = 3, N = 1000 from 10.2 to 7.6 ms and d = 4, N = 200 from
-/// 8.0 to 6.1 ms (Intel Xeon VM), where the subset expansion of order 4 or 5 still gained nothing.
-const EXPANSION_MAX_ORDER: usize = 3;
-
-/// [`filtered_det_sign`] by cofactor expansion, for small `N`.
-///
-/// The minors of the bottom rows are built up by column subsets (`det[S]` for the bottom `|S|` rows
-/// and the columns in `S`), each expanded along its top row, with the permanent of `|A|` alongside. A
-/// minor of order `r` summed this way carries rounding error at most `γ_{m_r} perm`, `m_1 = 0`,
-/// `m_r = m_{r-1} + r` (one product and `r - 1` additions per level). Every entry of `m` is within a
-/// relative `ε_c` of the exact matrix's (`ε_c` per column), so the exact determinant is within
-/// `(Π_c (1 + ε_c) - 1) perm|A|` of `det A`; `input_rel` bounds that factor.
-#[inline]
-fn expansion_det_sign<const N: usize>(m: &[[f64; N]; N], input_rel: f64) -> Option<Sign> {
-    const SUBSETS: usize = 1 << EXPANSION_MAX_ORDER;
-    let mut det = [0.0f64; SUBSETS];
-    let mut perm = [0.0f64; SUBSETS];
-    det[0] = 1.0;
-    perm[0] = 1.0;
-    for mask in 1usize..(1 << N) {
-        let row = N - mask.count_ones() as usize;
-        let (mut d, mut p) = (0.0f64, 0.0f64);
-        let mut negative = false;
-        for j in 0..N {
-            if mask & (1 << j) == 0 {
-                continue;
-            }
-            let rest = mask ^ (1 << j);
-            let a = m[row][j];
-            let term = a * det[rest];
-            d = if negative { d - term } else { d + term };
-            p += a.abs() * perm[rest];
-            negative = !negative;
-        }
-        det[mask] = d;
-        perm[mask] = p;
-    }
-    let full = (1 << N) - 1;
-    let (d, p) = (det[full], perm[full]);
-    if !(d.is_finite() && p.is_finite()) || p < 1e-200 {
-        return None;
-    }
-    let levels = (N * (N + 1) / 2 - 1) as f64;
-    let bound =
-        ((levels + 2.0) * UNIT_ROUNDOFF + input_rel) * p * (1.0 + (levels + 4.0) * UNIT_ROUNDOFF)
-            + 1e-290;
-    if d.abs() > bound {
-        d.partial_cmp(&0.0)
-    } else {
-        None
     }
 }
 
@@ -651,6 +607,29 @@ impl<const N: usize> PairElimination<N> {
     }
 }
 
+/// The sign of a 2 × 2 determinant (orientation in 2-D, the in-sphere test in 1-D): one difference
+/// of two products, so at most 2 roundings on any path; otherwise as [`laplace4_det_sign`].
+#[inline]
+fn laplace2_det_sign(a: &[[f64; 2]; 2], input_rel: f64) -> Option<Sign> {
+    let (det, perm) = minor2(a, 0, 0, 1);
+    certified_sign(det, perm, 2.0, input_rel)
+}
+
+/// The sign of a 3 × 3 determinant by its expansion along the top row over the three 2 × 2 minors of
+/// the bottom rows, straight-line code (the in-sphere test in 2-D, orientation in 3-D). At most 5
+/// roundings on any path (the minor 2, the product 1, two additions); otherwise as
+/// [`laplace4_det_sign`].
+#[inline]
+fn laplace3_det_sign(a: &[[f64; 3]; 3], input_rel: f64) -> Option<Sign> {
+    let (m12, p12) = minor2(a, 1, 1, 2);
+    let (m02, p02) = minor2(a, 1, 0, 2);
+    let (m01, p01) = minor2(a, 1, 0, 1);
+    let top = &a[0];
+    let det = top[0] * m12 - top[1] * m02 + top[2] * m01;
+    let perm = top[0].abs() * p12 + top[1].abs() * p02 + top[2].abs() * p01;
+    certified_sign(det, perm, 5.0, input_rel)
+}
+
 /// The sign of a 4 × 4 determinant by its Laplace expansion along the top two rows: six products of
 /// complementary 2 × 2 minors, straight-line code with no division, where elimination pivots one
 /// column after another with divisions on the critical path (the in-sphere test in 3-D, orientation
@@ -659,7 +638,7 @@ impl<const N: usize> PairElimination<N> {
 /// The bound: the expansion evaluates `det A` with at most 8 roundings on any path (product,
 /// difference, product, five additions), so within `γ_8 perm|A|`, and its absolute-value twin is
 /// `perm|A|` itself (each of the 24 terms once), computed to within `γ_8` too; the input error adds
-/// `input_rel perm|A|` (see [`expansion_det_sign`]).
+/// `input_rel perm|A|` (see [`certified_sign`]).
 #[inline]
 fn laplace4_det_sign(a: &[[f64; 4]; 4], input_rel: f64) -> Option<Sign> {
     let mut det = 0.0f64;
@@ -715,6 +694,11 @@ fn minor2<const N: usize>(a: &[[f64; N]; N], r: usize, i: usize, j: usize) -> (f
 
 /// The sign of `det` when the rounding of `depth` operations and the input error, both relative to
 /// the permanent `perm`, cannot flip it.
+///
+/// An expansion whose every term passes through at most `depth` roundings is within `γ_depth perm|A|`
+/// of `det A`. Every entry of the matrix is within a relative `ε_c` of the exact matrix's (`ε_c` per
+/// column), so the exact determinant is within `(Π_c (1 + ε_c) - 1) perm|A|` of `det A`;
+/// `input_rel` bounds that factor.
 #[inline(always)]
 fn certified_sign(det: f64, perm: f64, depth: f64, input_rel: f64) -> Option<Sign> {
     if !(det.is_finite() && perm.is_finite()) || perm < 1e-200 {
@@ -934,7 +918,7 @@ mod tests {
     }
 
     #[test]
-    fn the_expansion_filter_agrees_with_the_exact_sign_near_singular_matrices() {
+    fn the_3x3_and_2x2_filters_agree_with_the_exact_sign_near_singular_matrices() {
         // The third row a combination of the first two, exactly or up to a tiny offset: the filter
         // must give the exact sign or decline. det [a; b; c] is the orientation of (0, a, b, c).
         let mut seed = 3u64;
@@ -950,9 +934,20 @@ mod tests {
             };
             let c: [f64; 3] = std::array::from_fn(|i| s * a[i] + t * b[i] + offset);
             let exact = exact::orientation_sign(&[&[0.0; 3], &a, &b, &c]);
-            match expansion_det_sign(&[a, b, c], 0.0) {
+            match laplace3_det_sign(&[a, b, c], 0.0) {
                 Some(sign) => {
                     assert_eq!(sign, exact, "trial {trial}");
+                    decided += 1;
+                }
+                None => declined += 1,
+            }
+            // The same in 2-D: det [a; b] with b a multiple of a, exactly or nearly.
+            let a2 = [a[0], a[1]];
+            let b2 = [s * a[0] + offset, s * a[1]];
+            let exact2 = exact::orientation_sign(&[&[0.0; 2], &a2, &b2]);
+            match laplace2_det_sign(&[a2, b2], 0.0) {
+                Some(sign) => {
+                    assert_eq!(sign, exact2, "trial {trial}, 2 x 2");
                     decided += 1;
                 }
                 None => declined += 1,
