@@ -77,23 +77,64 @@ pub(crate) fn triangulate(
 }
 
 /// Rank of each point in lexicographic order of its coordinates: an order-independent tie-break.
+///
+/// The order of a stable sort by `f64::total_cmp` coordinate after coordinate, computed as a sort of
+/// `(first coordinate's key, index)` pairs (no comparator reaching into the point array) and then,
+/// within each run of equal first coordinates, a stable sort by the rest.
 pub(crate) fn lexicographic_priority(points: &[f64], dim: usize) -> Vec<u32> {
     let n = points.len() / dim;
-    let mut idx: Vec<u32> = (0..n as u32).collect();
-    idx.sort_by(|&a, &b| {
-        let pa = &points[a as usize * dim..(a as usize + 1) * dim];
-        let pb = &points[b as usize * dim..(b as usize + 1) * dim];
-        pa.iter()
-            .zip(pb)
-            .map(|(x, y)| x.total_cmp(y))
-            .find(|o| *o != Ordering::Equal)
-            .unwrap_or(Ordering::Equal)
-    });
+    let keyed = order_by_first_coordinate(points, dim);
+    let mut idx: Vec<u32> = keyed.iter().map(|e| e.1).collect();
+    let point = |i: u32| &points[i as usize * dim..(i as usize + 1) * dim];
+    let mut at = 0;
+    while at < n {
+        let end = at
+            + keyed[at..]
+                .iter()
+                .take_while(|e| e.0 == keyed[at].0)
+                .count();
+        if end - at > 1 {
+            idx[at..end].sort_by(|&a, &b| {
+                point(a)
+                    .iter()
+                    .zip(point(b))
+                    .map(|(x, y)| x.total_cmp(y))
+                    .find(|o| *o != Ordering::Equal)
+                    .unwrap_or(Ordering::Equal)
+            });
+        }
+        at = end;
+    }
     let mut rank = vec![0u32; n];
     for (r, &i) in idx.iter().enumerate() {
         rank[i as usize] = r as u32;
     }
     rank
+}
+
+/// The points (`dim` coordinates each) as `(key, index)` pairs sorted by their first coordinate in
+/// `f64::total_cmp` order, ties by index: the order of a stable sort by that coordinate. The key is
+/// the coordinate's bits mapped so that unsigned order is `total_cmp`'s.
+pub(crate) fn order_by_first_coordinate(points: &[f64], dim: usize) -> Vec<(u64, u32)> {
+    let mut keyed: Vec<(u64, u32)> = points
+        .chunks_exact(dim)
+        .enumerate()
+        .map(|(i, p)| (total_order_key(p[0]), i as u32))
+        .collect();
+    keyed.sort_unstable();
+    keyed
+}
+
+/// `x`'s bits mapped so that comparing them as unsigned integers is `f64::total_cmp`: negative
+/// values have every bit flipped, the others only the sign bit.
+#[inline]
+fn total_order_key(x: f64) -> u64 {
+    let bits = x.to_bits();
+    if bits >> 63 == 1 {
+        !bits
+    } else {
+        bits | (1 << 63)
+    }
 }
 
 /// Greedy, well-shaped first simplex: each next vertex is the point farthest from the affine hull of
@@ -731,6 +772,41 @@ impl<'a, const K: usize, const W: usize> Builder<'a, K, W> {
 mod tests {
     use super::*;
     use crate::interp::predicates::insphere_exact;
+
+    #[test]
+    fn the_priority_is_the_rank_of_a_stable_lexicographic_sort() {
+        // Coordinates from a few values (many ties, both zeros, negatives, infinities), so that runs
+        // of equal first coordinates and whole duplicate points occur.
+        let values = [-1.5, -0.0, 0.0, 0.25, 1.0, f64::INFINITY, f64::NEG_INFINITY];
+        let mut s = 5u64;
+        for dim in 1..=4 {
+            let points: Vec<f64> = (0..300 * dim)
+                .map(|_| {
+                    s = s
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    values[(s >> 33) as usize % values.len()]
+                })
+                .collect();
+            let mut idx: Vec<u32> = (0..300).collect();
+            idx.sort_by(|&a, &b| {
+                let (pa, pb) = (
+                    &points[a as usize * dim..][..dim],
+                    &points[b as usize * dim..][..dim],
+                );
+                pa.iter()
+                    .zip(pb)
+                    .map(|(x, y)| x.total_cmp(y))
+                    .find(|o| o.is_ne())
+                    .unwrap_or(Ordering::Equal)
+            });
+            let mut expected = vec![0u32; 300];
+            for (r, &i) in idx.iter().enumerate() {
+                expected[i as usize] = r as u32;
+            }
+            assert_eq!(lexicographic_priority(&points, dim), expected, "dim {dim}");
+        }
+    }
 
     fn random_points(n: usize, dim: usize, seed: u64) -> Vec<f64> {
         let mut s = seed;

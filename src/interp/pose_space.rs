@@ -4,7 +4,9 @@ use super::affine::AffineFrame;
 use super::blend::Blend;
 use super::cells::{maps_and_screen, symmetric_subdivision};
 use super::complex::Complex;
-use super::delaunay::{NONE, TriangulationError, lexicographic_priority, triangulate};
+use super::delaunay::{
+    NONE, TriangulationError, lexicographic_priority, order_by_first_coordinate, triangulate,
+};
 use super::error::{BuildError, QueryError};
 use super::locate::{Locator, MAX_DIM};
 use super::options::{BuildOptions, Extrapolation};
@@ -758,10 +760,11 @@ fn normalisation<S: AsRef<[f64]>>(
 
 /// Rejects two normalised samples closer than [`POSE_TOLERANCE`] in every coordinate.
 fn find_duplicate(normalized: &[f64], dim: usize) -> Result<(), BuildError> {
-    let n = normalized.len() / dim;
     let p = |i: usize| &normalized[i * dim..(i + 1) * dim];
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&a, &b| p(a)[0].total_cmp(&p(b)[0]));
+    let order: Vec<usize> = order_by_first_coordinate(normalized, dim)
+        .into_iter()
+        .map(|e| e.1 as usize)
+        .collect();
     for (at, &i) in order.iter().enumerate() {
         for &j in &order[at + 1..] {
             if p(j)[0] - p(i)[0] > POSE_TOLERANCE {
