@@ -13,7 +13,6 @@
 use super::complex::Complex;
 use super::locate::{Landing, MAX_DIM};
 use super::network::odd_even_sort;
-use super::pose_space::is_partition;
 use super::weights::rescale_to_one;
 
 /// A located pose's weights before they are finished: `scale` times the landing's barycentric
@@ -66,40 +65,67 @@ impl Blend {
         if self.scale != 1.0 || self.rest.is_some() {
             return None;
         }
-        let s = self.landing.simplex as usize;
-        let verts = complex.simplex(s);
-        let w = verts.len();
-        let bary = self.landing.bary.get(..w)?;
-        let order = *complex.slot_order.get(s)?;
-        if w == 0 || w > out.len() {
-            return None;
+        match complex.dim + 1 {
+            2 => self.plain_entries_n::<2>(complex, out),
+            3 => self.plain_entries_n::<3>(complex, out),
+            4 => self.plain_entries_n::<4>(complex, out),
+            5 => self.plain_entries_n::<5>(complex, out),
+            6 => self.plain_entries_n::<6>(complex, out),
+            7 => self.plain_entries_n::<7>(complex, out),
+            8 => self.plain_entries_n::<8>(complex, out),
+            9 => self.plain_entries_n::<9>(complex, out),
+            _ => None,
         }
+    }
+
+    /// [`Self::plain_entries`] for simplices of `W` vertices known at compile time: fixed-length
+    /// arrays (no bounds check per vertex), and the partition check and the list of positive
+    /// coordinates without a branch per vertex (adding a zero, or writing an entry and not counting
+    /// it, changes no bit).
+    #[inline(always)]
+    fn plain_entries_n<const W: usize>(
+        &self,
+        complex: &Complex,
+        out: &mut [(usize, f64)],
+    ) -> Option<usize> {
+        let s = self.landing.simplex as usize;
+        let verts: &[u32; W] = complex.simplex(s).first_chunk::<W>()?;
+        let bary: &[f64; W] = self.landing.bary.first_chunk::<W>()?;
+        let order = *complex.slot_order.get(s)?;
+        let out: &mut [(usize, f64); W] = out.first_chunk_mut::<W>()?;
         // The largest vertex comes last in the order: the simplex has a virtual vertex if it is one.
-        let last = (order >> (4 * (w - 1))) as usize & 15;
+        let last = (order >> (4 * (W - 1))) as usize & 15;
         if verts
             .get(last)
             .is_none_or(|&v| v as usize >= complex.n_samples)
         {
             return None;
         }
-        // The row's own check, over the same values in the same order.
-        if !is_partition(bary.iter().copied().filter(|&b| b > 0.0)) {
+        // The row's own check (`is_partition` of the positive coordinates, in slot order): a
+        // positive coordinate is finite and at most 1 when it is at most `1 + 1e-9`.
+        let mut total = 0.0;
+        let mut in_range = true;
+        for &b in bary {
+            let positive = b > 0.0;
+            in_range &= !positive | (b <= 1.0 + 1e-9);
+            total += if positive { b } else { 0.0 };
+        }
+        if !(in_range && (total - 1.0).abs() <= 1e-9) {
             return None;
         }
         let mut kept = 0;
-        let mut rest = order;
-        for _ in 0..w {
-            let slot = (rest & 15) as usize;
-            rest >>= 4;
+        for i in 0..W {
+            let slot = (order >> (4 * i)) as usize & 15;
             let (Some(&v), Some(&b)) = (verts.get(slot), bary.get(slot)) else {
                 return None;
             };
-            if b > 0.0 {
-                out[kept] = (v as usize, b);
-                kept += 1;
+            // `kept <= i < W`.
+            if let Some(entry) = out.get_mut(kept) {
+                *entry = (v as usize, b);
             }
+            kept += usize::from(b > 0.0);
         }
-        rescale_to_one(&mut out[..kept]);
+        rescale_to_one(out.get_mut(..kept)?);
         Some(kept)
     }
 }
