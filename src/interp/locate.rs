@@ -23,6 +23,10 @@ pub struct Locator {
     /// For [`BatchStart::Unrelated`]: a running score of how often the last simplex held the next
     /// query, to skip that check when the queries come in no useful order.
     pub(crate) repeat_score: i32,
+    /// For [`BatchStart::Check`]: queries since the last simplex last held the next one. Past 8 the
+    /// check is made only every 32nd query (random batches rarely repeat a simplex, and a missed
+    /// check costs a barycentric solve); a hit resets it. Either way the landing is the same.
+    pub(crate) check_misses: u32,
 }
 
 /// How a batch query uses the previous query's simplex.
@@ -45,6 +49,7 @@ impl Default for Locator {
             facet: NONE,
             batch: None,
             repeat_score: 0,
+            check_misses: 0,
         }
     }
 }
@@ -176,12 +181,19 @@ impl Complex {
                 },
                 BatchStart::Unrelated => None,
                 BatchStart::Check => {
-                    let mut bary = self.barycentric_k::<K>(last as usize, z);
-                    if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
-                        clamp_normalize(&mut bary[..=K]);
-                        Some((last, bary))
-                    } else {
+                    let misses = hint.check_misses;
+                    hint.check_misses = misses.wrapping_add(1);
+                    if misses >= 8 && !misses.is_multiple_of(32) {
                         None
+                    } else {
+                        let mut bary = self.barycentric_k::<K>(last as usize, z);
+                        if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
+                            clamp_normalize(&mut bary[..=K]);
+                            hint.check_misses = 0;
+                            Some((last, bary))
+                        } else {
+                            None
+                        }
                     }
                 }
             };
