@@ -79,9 +79,8 @@ impl Blend {
     }
 
     /// [`Self::plain_entries`] for simplices of `W` vertices known at compile time: fixed-length
-    /// arrays (no bounds check per vertex), and the partition check and the list of positive
-    /// coordinates without a branch per vertex (adding a zero, or writing an entry and not counting
-    /// it, changes no bit).
+    /// arrays (no bounds check per vertex), and the partition check without a branch per vertex
+    /// (adding a zero changes no bit).
     #[inline(always)]
     fn plain_entries_n<const W: usize>(
         &self,
@@ -119,11 +118,14 @@ impl Blend {
             let (Some(&v), Some(&b)) = (verts.get(slot), bary.get(slot)) else {
                 return None;
             };
-            // `kept <= i < W`.
-            if let Some(entry) = out.get_mut(kept) {
-                *entry = (v as usize, b);
+            // A branch, not a count of the comparison: it is nearly always taken, and a count would
+            // put the comparison on the path to every later entry's address.
+            if b > 0.0 {
+                if let Some(entry) = out.get_mut(kept) {
+                    *entry = (v as usize, b);
+                }
+                kept += 1;
             }
-            kept += usize::from(b > 0.0);
         }
         rescale_to_one(out.get_mut(..kept)?);
         Some(kept)
