@@ -41,42 +41,27 @@ fn filtered_det_sign<const N: usize>(
     row_err: &[f64; N],
     input_rel: f64,
 ) -> Option<Sign> {
-    if N == 1 {
+    match N {
         // One entry, rounded only on input.
-        return certified_sign(m[0][0], m[0][0].abs(), 0.0, input_rel);
+        1 => certified_sign(m[0][0], m[0][0].abs(), 0.0, input_rel),
+        2 => laplace2_det_sign(&leading(m), input_rel),
+        3 => laplace3_det_sign(&leading(m), input_rel),
+        4 => laplace4_det_sign(&leading(m), input_rel),
+        5 => laplace5_det_sign(&leading(m), input_rel),
+        _ => match unpivoted_det_sign(*m, row_max, row_err) {
+            Some(sign) => Some(sign),
+            None => eliminated_det_sign(m, row_max, row_err),
+        },
     }
-    if N == 2 || N == 3 {
-        let mut a = [[0.0f64; 3]; 3];
-        for i in 0..N {
-            for j in 0..N {
-                a[i][j] = m[i][j];
-            }
-        }
-        return if N == 2 {
-            let a2 = std::array::from_fn(|i| std::array::from_fn(|j| a[i][j]));
-            laplace2_det_sign(&a2, input_rel)
-        } else {
-            laplace3_det_sign(&a, input_rel)
-        };
-    }
-    if N == 4 || N == 5 {
-        let mut a = [[0.0f64; 5]; 5];
-        for i in 0..N {
-            for j in 0..N {
-                a[i][j] = m[i][j];
-            }
-        }
-        return if N == 4 {
-            let a4 = std::array::from_fn(|i| std::array::from_fn(|j| a[i][j]));
-            laplace4_det_sign(&a4, input_rel)
-        } else {
-            laplace5_det_sign(&a, input_rel)
-        };
-    }
-    match unpivoted_det_sign(*m, row_max, row_err) {
-        Some(sign) => Some(sign),
-        None => eliminated_det_sign(m, row_max, row_err),
-    }
+}
+
+/// The leading `M × M` block of `m` as an array of its own order, for the expansions of a fixed
+/// order (called with `M == N`; entries past `N` would read as zero).
+#[inline(always)]
+fn leading<const M: usize, const N: usize>(m: &[[f64; N]; N]) -> [[f64; M]; M] {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| m.get(i).and_then(|row| row.get(j)).copied().unwrap_or(0.0))
+    })
 }
 
 /// The first try of [`eliminated_det_sign`]: elimination without pivoting, with the same bound.
