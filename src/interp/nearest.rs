@@ -113,13 +113,18 @@ impl Block {
     /// that hold a new one.
     #[inline(always)]
     fn has_below(&self, bound: f64) -> bool {
-        let below = |values: &[f64]| values.iter().fold(false, |any, &v| any | (v < bound));
+        let values = self.values;
+        let mut below = false;
         if self.len == LANES {
-            below(&self.values)
+            for v in values {
+                below |= v < bound;
+            }
         } else {
-            let tail = self.values;
-            below(&tail[..self.len])
+            for &v in &values[..self.len.min(LANES)] {
+                below |= v < bound;
+            }
         }
+        below
     }
 
     /// The largest of the points' values (NaN ignored), or `floor` if it is larger.
@@ -153,12 +158,36 @@ pub(crate) fn nearest_point_of_hull(vertices: &[f64], z: &[f64], out: &mut [f64]
 }
 
 /// [`nearest_point_of_hull`] for a dimension `K = z.len()` known at compile time (the same arithmetic,
-/// with the loops over coordinates unrolled).
+/// with the loops over coordinates unrolled), compiled twice: for the x86-64 baseline, and with AVX2
+/// (pulp's `x86-v3`) for CPUs that have it, chosen at run time. The scans then take four lanes per
+/// instruction instead of two. Both compile the same operations in the same order (Rust fuses no
+/// multiply into an add), so they give the same bits.
 pub(crate) fn nearest_point_of_hull_k<const K: usize>(
     points: &HullPoints,
     z: &[f64],
     out: &mut [f64],
 ) {
+    /// One call of Wolfe's method, for pulp to compile once per instruction set.
+    struct Wolfe<'a, const K: usize> {
+        points: &'a HullPoints,
+        z: &'a [f64],
+        out: &'a mut [f64],
+    }
+    impl<const K: usize> pulp::WithSimd for Wolfe<'_, K> {
+        type Output = ();
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _: S) {
+            wolfe_k::<K>(self.points, self.z, self.out);
+        }
+    }
+    pulp::Arch::new().dispatch(Wolfe::<K> { points, z, out });
+}
+
+/// Wolfe's minimum-norm-point method for a dimension `K` known at compile time: the body of
+/// [`nearest_point_of_hull_k`], always inlined into its callers so that each is compiled for its
+/// caller's instruction set.
+#[inline(always)]
+fn wolfe_k<const K: usize>(points: &HullPoints, z: &[f64], out: &mut [f64]) {
     let k = K;
     let vertices = &points.rows[..];
     let p = |i: usize, c: usize| vertices[i * k + c] - z[c];
@@ -168,6 +197,7 @@ pub(crate) fn nearest_point_of_hull_k<const K: usize>(
     points.scan::<K>(
         z,
         |_, d| d * d,
+        #[inline(always)]
         |block| {
             // The largest is exact in any order; the first of the smallest is kept as before.
             scale = block.max_with(scale);
@@ -200,6 +230,7 @@ pub(crate) fn nearest_point_of_hull_k<const K: usize>(
         points.scan::<K>(
             z,
             |c, d| x[c] * d,
+            #[inline(always)]
             |block| {
                 if block.has_below(lowest) {
                     block.each(|i, dot| {
@@ -267,6 +298,7 @@ pub(crate) fn nearest_point_of_hull_k<const K: usize>(
 }
 
 /// Coefficients `mu` (summing to 1) of the point of the affine hull of the support nearest the origin.
+#[inline(always)]
 fn affine_minimizer(
     support: &[usize],
     p: &impl Fn(usize, usize) -> f64,
@@ -502,6 +534,49 @@ mod tests {
             _ => reference_nearest_k::<8>(vertices, z, &mut out),
         }
         out
+    }
+
+    /// `nearest_point_of_hull_k` runs the copy of Wolfe's method compiled for AVX2 where the CPU has
+    /// it; `wolfe_k` called from here is the copy compiled for the x86-64 baseline. The two must
+    /// give the same bits.
+    fn both_compilations_k<const K: usize>(rng: &mut crate::interp::random::SplitMix64) -> usize {
+        let mut compared = 0;
+        for n in [1, 5, LANES, 3 * LANES + 1, 100] {
+            let verts: Vec<f64> = (0..n * K).map(|_| rng.uniform()).collect();
+            let points = HullPoints::new(verts, K);
+            for q in 0..30 {
+                let spread = [0.5, 2.0, 30.0][q % 3];
+                let z: Vec<f64> = (0..K)
+                    .map(|_| 0.5 + spread * (rng.uniform() - 0.5))
+                    .collect();
+                let mut dispatched = vec![0.0; K];
+                let mut baseline = vec![0.0; K];
+                nearest_point_of_hull_k::<K>(&points, &z, &mut dispatched);
+                wolfe_k::<K>(&points, &z, &mut baseline);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(&dispatched),
+                    bits(&baseline),
+                    "k = {K}, n = {n}, z = {z:?}"
+                );
+                compared += 1;
+            }
+        }
+        compared
+    }
+
+    #[test]
+    fn the_avx2_compilation_gives_the_baseline_bits() {
+        let mut rng = crate::interp::random::SplitMix64::new(77);
+        let compared = both_compilations_k::<1>(&mut rng)
+            + both_compilations_k::<2>(&mut rng)
+            + both_compilations_k::<3>(&mut rng)
+            + both_compilations_k::<4>(&mut rng)
+            + both_compilations_k::<5>(&mut rng)
+            + both_compilations_k::<6>(&mut rng)
+            + both_compilations_k::<7>(&mut rng)
+            + both_compilations_k::<8>(&mut rng);
+        assert_eq!(compared, 8 * 5 * 30);
     }
 
     #[test]
