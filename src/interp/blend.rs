@@ -100,17 +100,20 @@ impl Blend {
         {
             return None;
         }
-        // The row's own check (`is_partition` of the positive coordinates, in slot order): a
-        // positive coordinate is finite and at most 1 when it is at most `1 + 1e-9`.
-        let mut total = 0.0;
-        let mut in_range = true;
-        for &b in bary {
-            let positive = b > 0.0;
-            in_range &= !positive | (b <= 1.0 + 1e-9);
-            total += if positive { b } else { 0.0 };
-        }
-        if !(in_range && (total - 1.0).abs() <= 1e-9) {
-            return None;
+        // The row's own check (`is_partition` of the positive coordinates, in slot order), unless
+        // the landing is certainly a partition already (`Landing::partition`): a positive
+        // coordinate is finite and at most 1 when it is at most `1 + 1e-9`.
+        if !self.landing.partition {
+            let mut total = 0.0;
+            let mut in_range = true;
+            for &b in bary {
+                let positive = b > 0.0;
+                in_range &= !positive | (b <= 1.0 + 1e-9);
+                total += if positive { b } else { 0.0 };
+            }
+            if !(in_range && (total - 1.0).abs() <= 1e-9) {
+                return None;
+            }
         }
         let mut kept = 0;
         for i in 0..W {

@@ -96,6 +96,9 @@ pub(crate) struct Landing {
     pub bary: [f64; MAX_DIM + 1],
     /// For a point outside the hull: the hull facet holding its nearest hull point and the distance.
     pub outside: Option<(u32, f64)>,
+    /// Whether `bary` is certainly a partition of unity ([`clamp_normalize`] said so), so that the
+    /// plain path need not check it again; false only on degenerate input, where it checks.
+    pub partition: bool,
 }
 
 impl Complex {
@@ -127,11 +130,12 @@ impl Complex {
                     if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
                         hint.repeat_score = (hint.repeat_score + 4).min(64);
                         let mut bary = bary;
-                        clamp_normalize(&mut bary[..=K]);
+                        let partition = clamp_normalize(&mut bary[..=K]);
                         return Landing {
                             simplex: hint.simplex,
                             bary,
                             outside: None,
+                            partition,
                         };
                     }
                 }
@@ -141,10 +145,11 @@ impl Complex {
             Some(how) => return self.locate_batch_k::<K>(z, hint, how),
         };
         let landing = match self.walk_k::<K>(z, start) {
-            Walk::Inside(s, bary) => Landing {
+            Walk::Inside(s, bary, partition) => Landing {
                 simplex: s,
                 bary,
                 outside: None,
+                partition,
             },
             Walk::Exit(facet) => {
                 let first = if (hint.facet as usize) < self.hull.facets.len() {
@@ -176,7 +181,7 @@ impl Complex {
         if (last as usize) < self.len_k::<K>() {
             let found = match how {
                 BatchStart::Walk => match self.walk_k::<K>(z, last) {
-                    Walk::Inside(s, bary) => Some((s, bary)),
+                    Walk::Inside(s, bary, partition) => Some((s, bary, partition)),
                     Walk::Exit(_) => None,
                 },
                 BatchStart::Unrelated => None,
@@ -188,16 +193,16 @@ impl Complex {
                     } else {
                         let mut bary = self.barycentric_k::<K>(last as usize, z);
                         if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
-                            clamp_normalize(&mut bary[..=K]);
+                            let partition = clamp_normalize(&mut bary[..=K]);
                             hint.check_misses = 0;
-                            Some((last, bary))
+                            Some((last, bary, partition))
                         } else {
                             None
                         }
                     }
                 }
             };
-            if let Some((s, bary)) = found {
+            if let Some((s, bary, partition)) = found {
                 let low = bary[..=K].iter().copied().fold(f64::INFINITY, f64::min);
                 if low > self.unique[s as usize] {
                     hint.simplex = s;
@@ -205,6 +210,7 @@ impl Complex {
                         simplex: s,
                         bary,
                         outside: None,
+                        partition,
                     };
                 }
             }
@@ -258,8 +264,8 @@ impl Complex {
             // Inside (the usual last step, and a drag's only one): no neighbour need be looked at.
             if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
                 let mut bary = bary;
-                clamp_normalize(&mut bary[..=K]);
-                return Walk::Inside(s as u32, bary);
+                let partition = clamp_normalize(&mut bary[..=K]);
+                return Walk::Inside(s as u32, bary, partition);
             }
             let mut low = (0usize, f64::INFINITY);
             for (i, &b) in bary[..=K].iter().enumerate() {
@@ -300,8 +306,8 @@ impl Complex {
         }
         if best.0 >= -INSIDE_TOLERANCE {
             self.barycentric(best.1, z, &mut bary);
-            clamp_normalize(&mut bary[..w]);
-            return Walk::Inside(best.1 as u32, bary);
+            let partition = clamp_normalize(&mut bary[..w]);
+            return Walk::Inside(best.1 as u32, bary, partition);
         }
         // Outside: the hull facet whose plane `z` is farthest beyond.
         let k = self.dim;
@@ -425,11 +431,12 @@ impl Complex {
         distance: f64,
     ) -> Landing {
         let (s, _) = self.hull_facet(f as usize);
-        clamp_normalize(&mut bary[..=self.dim]);
+        let partition = clamp_normalize(&mut bary[..=self.dim]);
         Landing {
             simplex: s as u32,
             bary,
             outside: Some((f, distance)),
+            partition,
         }
     }
 
@@ -499,13 +506,21 @@ impl Complex {
 
 /// How a walk ended.
 pub(crate) enum Walk {
-    Inside(u32, [f64; MAX_DIM + 1]),
+    /// In a simplex, with its clamped coordinates and [`Landing::partition`].
+    Inside(u32, [f64; MAX_DIM + 1], bool),
     Exit(u32),
 }
 
 /// Sets rounding-level coordinates (and tiny negative ones) to zero and rescales to sum 1, so that a
 /// pose on a face of its simplex turns on only that face's samples.
-fn clamp_normalize(bary: &mut [f64]) {
+///
+/// Returns whether the coordinates are then certainly a partition of unity as
+/// [`Blend::plain_entries`](super::blend::Blend::plain_entries) checks it: true when their sum was
+/// finite and positive. Every kept coordinate is then at least 1e-14 and at most the sum (a sum of
+/// non-negative terms rounds to no less than any of them), so each quotient is at most 1, and the
+/// quotients sum to 1 within a few roundings, far inside the check's 1e-9; a sum of exactly 1 is
+/// not divided, and its terms sum to exactly 1 again in the same order.
+fn clamp_normalize(bary: &mut [f64]) -> bool {
     let mut total = 0.0;
     for b in bary.iter_mut() {
         if *b < 1e-14 {
@@ -516,5 +531,57 @@ fn clamp_normalize(bary: &mut [f64]) {
     // Dividing by exactly 1 changes no bit: skipped (most coordinates already sum to 1 exactly).
     if total > 0.0 && total != 1.0 {
         bary.iter_mut().for_each(|b| *b /= total);
+    }
+    total > 0.0 && total.is_finite()
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::clamp_normalize;
+    use crate::interp::random::SplitMix64;
+
+    /// The plain path's check of a landing's coordinates (`Blend::plain_entries`), which
+    /// `Landing::partition` lets it skip.
+    fn plain_check(bary: &[f64]) -> bool {
+        let mut total = 0.0;
+        let mut in_range = true;
+        for &b in bary {
+            let positive = b > 0.0;
+            in_range &= !positive | (b <= 1.0 + 1e-9);
+            total += if positive { b } else { 0.0 };
+        }
+        in_range && (total - 1.0).abs() <= 1e-9
+    }
+
+    #[test]
+    fn a_partition_by_clamp_normalize_passes_the_plain_check() {
+        let mut rng = SplitMix64::new(5);
+        let mut claimed = 0;
+        for case in 0..200_000 {
+            let n = 2 + case % 8;
+            // Coordinates from rounding level to far above 1, both signs, the clamp's threshold,
+            // exact zeros and ones, and now and then an infinity or a NaN.
+            let mut bary: Vec<f64> = (0..n)
+                .map(|_| {
+                    let r = rng.uniform();
+                    match (rng.next_u64() % 16) as u8 {
+                        0 => 0.0,
+                        1 => 1.0,
+                        2 => 1e-14 * (1.0 + r),
+                        3 => -1e-13 * r,
+                        4 => 10f64.powf(20.0 * r - 10.0),
+                        5 if case % 97 == 0 => f64::INFINITY,
+                        6 if case % 89 == 0 => f64::NAN,
+                        _ => r,
+                    }
+                })
+                .collect();
+            if clamp_normalize(&mut bary) {
+                claimed += 1;
+                assert!(plain_check(&bary), "{bary:?}");
+            }
+        }
+        assert!(claimed > 150_000, "{claimed}");
     }
 }
