@@ -181,6 +181,20 @@ impl AffineFrame {
         }
     }
 
+    /// [`Self::project`] for a query: the working coordinates of `u` (`z` holds them, `rank` long)
+    /// and the squared distance from `u` to the subspace, except that a full-rank space (the
+    /// common case) returns `u` itself, without a copy.
+    #[inline]
+    pub fn working<'a>(&self, u: &'a [f64], z: &'a mut [f64]) -> (&'a [f64], f64) {
+        match &self.projection {
+            Projection::Axes(axes) if axes.len() == self.dim && u.len() == self.dim => (u, 0.0),
+            _ => {
+                let off = self.project(u, z);
+                (&z[..self.rank.min(z.len())], off)
+            }
+        }
+    }
+
     /// The normalised point with working coordinates `z`.
     pub fn unproject(&self, z: &[f64]) -> Vec<f64> {
         let mut u = self.origin.clone();

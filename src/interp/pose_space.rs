@@ -434,9 +434,10 @@ impl PoseSpace {
         let k = complex.dim;
         let mut pulled = [0.0; MAX_DIM];
         let (u, moved) = self.far.pull(u, &mut pulled);
-        let mut z = [0.0; MAX_DIM];
-        let off_subspace = self.frame.project(u, &mut z[..k]).sqrt();
-        let landing = complex.locate(&z[..k], locator);
+        let mut working = [0.0; MAX_DIM];
+        let (z, off_subspace) = self.frame.working(u, &mut working[..k]);
+        let off_subspace = off_subspace.sqrt();
+        let landing = complex.locate(z, locator);
         let distance = off_subspace.hypot(landing.outside.map_or(0.0, |(_, d)| d)) + moved;
         if distance <= POSE_TOLERANCE {
             Location::Inside {
@@ -485,9 +486,10 @@ impl PoseSpace {
         // sum to 1); the distance the clamp moved it is added back.
         let mut pulled = [0.0; MAX_DIM];
         let (u, moved) = self.far.pull(u, &mut pulled);
-        let mut z = [0.0; MAX_DIM];
-        let off_subspace = self.frame.project(u, &mut z[..k]).sqrt();
-        let mut landing = complex.locate(&z[..k], locator);
+        let mut working = [0.0; MAX_DIM];
+        let (z, off_subspace) = self.frame.working(u, &mut working[..k]);
+        let off_subspace = off_subspace.sqrt();
+        let mut landing = complex.locate(z, locator);
         let in_subspace_distance = landing.outside.map_or(0.0, |(_, d)| d);
         let distance = exact_hypot(off_subspace, in_subspace_distance) + moved;
         if distance <= POSE_TOLERANCE {
@@ -517,7 +519,7 @@ impl PoseSpace {
                 {
                     let mut r = [0.0; MAX_DIM];
                     r[..k].copy_from_slice(complex.vertex(rest as u32));
-                    if let Some(exit) = complex.radial_exit(&r[..k], &z[..k], near) {
+                    if let Some(exit) = complex.radial_exit(&r[..k], z, near) {
                         landing = exit;
                     }
                 }
