@@ -100,20 +100,10 @@ impl Blend {
         {
             return None;
         }
-        // The row's own check (`is_partition` of the positive coordinates, in slot order), unless
-        // the landing is certainly a partition already (`Landing::partition`): a positive
-        // coordinate is finite and at most 1 when it is at most `1 + 1e-9`.
-        if !self.landing.partition {
-            let mut total = 0.0;
-            let mut in_range = true;
-            for &b in bary {
-                let positive = b > 0.0;
-                in_range &= !positive | (b <= 1.0 + 1e-9);
-                total += if positive { b } else { 0.0 };
-            }
-            if !(in_range && (total - 1.0).abs() <= 1e-9) {
-                return None;
-            }
+        // The row's own check, unless the landing is certainly a partition already
+        // (`Landing::partition`).
+        if !self.landing.partition && !passes_partition_check(bary) {
+            return None;
         }
         let mut kept = 0;
         for i in 0..W {
@@ -133,6 +123,21 @@ impl Blend {
         rescale_to_one(out.get_mut(..kept)?);
         Some(kept)
     }
+}
+
+/// The row's own check of a plain blend's coordinates: `is_partition` of the positive ones, in slot
+/// order, without a branch per coordinate (adding a zero changes no bit). A positive coordinate is
+/// finite and at most 1 when it is at most `1 + 1e-9`.
+#[inline(always)]
+pub(super) fn passes_partition_check(bary: &[f64]) -> bool {
+    let mut total = 0.0;
+    let mut in_range = true;
+    for &b in bary {
+        let positive = b > 0.0;
+        in_range &= !positive | (b <= 1.0 + 1e-9);
+        total += if positive { b } else { 0.0 };
+    }
+    in_range && (total - 1.0).abs() <= 1e-9
 }
 
 /// Per simplex (`w` vertex ids each), its slots in increasing order of vertex id, four bits each with

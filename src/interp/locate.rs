@@ -539,20 +539,8 @@ fn clamp_normalize(bary: &mut [f64]) -> bool {
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::clamp_normalize;
+    use crate::interp::blend::passes_partition_check;
     use crate::interp::random::SplitMix64;
-
-    /// The plain path's check of a landing's coordinates (`Blend::plain_entries`), which
-    /// `Landing::partition` lets it skip.
-    fn plain_check(bary: &[f64]) -> bool {
-        let mut total = 0.0;
-        let mut in_range = true;
-        for &b in bary {
-            let positive = b > 0.0;
-            in_range &= !positive | (b <= 1.0 + 1e-9);
-            total += if positive { b } else { 0.0 };
-        }
-        in_range && (total - 1.0).abs() <= 1e-9
-    }
 
     #[test]
     fn a_partition_by_clamp_normalize_passes_the_plain_check() {
@@ -579,7 +567,7 @@ mod tests {
                 .collect();
             if clamp_normalize(&mut bary) {
                 claimed += 1;
-                assert!(plain_check(&bary), "{bary:?}");
+                assert!(passes_partition_check(&bary), "{bary:?}");
             }
         }
         assert!(claimed > 150_000, "{claimed}");
