@@ -112,6 +112,12 @@ impl AffineFrame {
         self.rank
     }
 
+    /// Whether working coordinates are the normalised ones themselves (a full-rank space: every axis
+    /// kept, no rotation), so that [`Self::working`] returns its point unchanged.
+    pub fn is_identity(&self) -> bool {
+        matches!(&self.projection, Projection::Axes(axes) if axes.len() == self.dim)
+    }
+
     /// Whether the working space keeps the normalised axes (no rotation).
     #[cfg(test)]
     pub fn is_axis_aligned(&self) -> bool {

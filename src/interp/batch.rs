@@ -6,6 +6,7 @@
 //! the pose (see `Complex::unique`), and everything else (a pose near a face, outside the hull) is
 //! located exactly as a fresh query is.
 
+use super::complex::Complex;
 use super::error::QueryError;
 use super::locate::{Locator, MAX_DIM};
 use super::pose_space::{PoseSpace, is_partition};
@@ -93,8 +94,42 @@ impl PoseSpace {
         None
     }
 
-    /// One thread's share: rows appended to `table` in the caller's order.
+    /// One thread's share: rows appended to `table` in the caller's order. In a full-rank space each
+    /// row is computed for the working dimension known at compile time ([`Self::batch_row_k`]).
     fn batch_chunk(&self, poses: &[f64], table: &mut Table, work: &mut BatchWork) {
+        let Some(complex) = self.complex().filter(|_| self.is_full_rank()) else {
+            return self.batch_chunk_with(poses, table, work, |pose, locator, row, table| {
+                table.push_row(self.batch_row(pose, locator, row));
+            });
+        };
+        macro_rules! rows_k {
+            ($k:literal, $w:literal) => {
+                self.batch_chunk_with(poses, table, work, |pose, locator, row, table| {
+                    self.batch_row_k::<$k, $w>(complex, pose, locator, row, table)
+                })
+            };
+        }
+        match complex.dim {
+            1 => rows_k!(1, 2),
+            2 => rows_k!(2, 3),
+            3 => rows_k!(3, 4),
+            4 => rows_k!(4, 5),
+            5 => rows_k!(5, 6),
+            6 => rows_k!(6, 7),
+            7 => rows_k!(7, 8),
+            _ => rows_k!(8, 9),
+        }
+    }
+
+    /// [`Self::batch_chunk`] with `push_row(pose, locator, row, table)` appending one pose's row.
+    #[inline(always)]
+    fn batch_chunk_with(
+        &self,
+        poses: &[f64],
+        table: &mut Table,
+        work: &mut BatchWork,
+        mut push_row: impl FnMut(&[f64], &mut Locator, &mut Row, &mut Table),
+    ) {
         let dim = self.dim();
         let n = poses.len() / dim;
         let per_row = self.rank() + 1;
@@ -107,7 +142,7 @@ impl PoseSpace {
                 table.values.reserve(n * per_row);
                 let mut locator = Locator::for_batch(false);
                 for pose in poses.chunks_exact(dim) {
-                    table.push_row(self.batch_row(pose, &mut locator, &mut row));
+                    push_row(pose, &mut locator, &mut row, table);
                 }
                 return;
             }
@@ -142,8 +177,7 @@ impl PoseSpace {
             previous = key;
             let i = i as usize;
             let pose = &poses[i * dim..(i + 1) * dim];
-            work.sorted
-                .push_row(self.batch_row(pose, &mut locator, &mut row));
+            push_row(pose, &mut locator, &mut row, &mut work.sorted);
             work.rank[i] = at as u32;
         }
         table.offsets.reserve(n);
@@ -176,12 +210,48 @@ impl PoseSpace {
             } else {
                 self.single(&u[..dim], &mut |s, w| row.push(s, w));
             }
-            if !is_partition(row.as_slice().iter().map(|p| p.1)) {
-                row.clear();
-                self.nearest_sample(&u[..dim], &mut |s, w| row.push(s, w));
-            }
+            self.finish_batch_row(&u[..dim], row);
         }
         row.finish()
+    }
+
+    /// [`Self::batch_row`] appended to `table`, in a full-rank space of working dimension `K`
+    /// (simplices of `W = K + 1` vertices) known at compile time: the same arithmetic in the same
+    /// order, so the same bits, without a dispatch on the dimension or a bounds check per DOF.
+    #[inline(always)]
+    fn batch_row_k<const K: usize, const W: usize>(
+        &self,
+        complex: &Complex,
+        pose: &[f64],
+        locator: &mut Locator,
+        row: &mut Row,
+        table: &mut Table,
+    ) {
+        let Some(u) = pose.first_chunk::<K>().and_then(|p| {
+            // Every value tested without a branch per value, as a single query does.
+            let finite = p.iter().fold(true, |finite, v| finite & v.is_finite());
+            if finite { self.normalize_k(p) } else { None }
+        }) else {
+            return table.push_row(self.batch_row(pose, locator, row));
+        };
+        let (blend, _) = self.blend_with(complex, &u, |z| complex.locate_k::<K>(z, locator));
+        if let Some(kept) = blend.plain_entries_n::<W>(complex, row.scratch()) {
+            return table.push_row(&row.scratch()[..kept]);
+        }
+        row.clear();
+        blend.emit(complex, &mut |s, w| row.push(s, w));
+        self.finish_batch_row(&u, row);
+        table.push_row(row.finish());
+    }
+
+    /// A general row's safety net: the nearest sample's weights where the row is not a partition of
+    /// unity (as [`Self::weights`] does).
+    #[inline]
+    fn finish_batch_row(&self, u: &[f64], row: &mut Row) {
+        if !is_partition(row.as_slice().iter().map(|p| p.1)) {
+            row.clear();
+            self.nearest_sample(u, &mut |s, w| row.push(s, w));
+        }
     }
 }
 

@@ -13,7 +13,7 @@
 use super::complex::Complex;
 use super::locate::{Landing, MAX_DIM};
 use super::network::odd_even_sort;
-use super::weights::rescale_to_one;
+use super::weights::divide_by_total;
 
 /// A located pose's weights before they are finished: `scale` times the landing's barycentric
 /// coordinates on its simplex's vertices, and `rest`'s share on the rest pose.
@@ -62,9 +62,6 @@ impl Blend {
     /// it is exactly 1.
     #[inline]
     pub fn plain_entries(&self, complex: &Complex, out: &mut [(usize, f64)]) -> Option<usize> {
-        if self.scale != 1.0 || self.rest.is_some() {
-            return None;
-        }
         match complex.dim + 1 {
             2 => self.plain_entries_n::<2>(complex, out),
             3 => self.plain_entries_n::<3>(complex, out),
@@ -82,11 +79,14 @@ impl Blend {
     /// arrays (no bounds check per vertex), and the partition check without a branch per vertex
     /// (adding a zero changes no bit).
     #[inline(always)]
-    fn plain_entries_n<const W: usize>(
+    pub(super) fn plain_entries_n<const W: usize>(
         &self,
         complex: &Complex,
         out: &mut [(usize, f64)],
     ) -> Option<usize> {
+        if self.scale != 1.0 || self.rest.is_some() {
+            return None;
+        }
         let s = self.landing.simplex as usize;
         let verts: &[u32; W] = complex.simplex(s).first_chunk::<W>()?;
         let bary: &[f64; W] = self.landing.bary.first_chunk::<W>()?;
@@ -106,6 +106,8 @@ impl Blend {
             return None;
         }
         let mut kept = 0;
+        // The kept coordinates' sum in the order they are written: `rescale_to_one`'s sum.
+        let mut total = 0.0;
         for i in 0..W {
             let slot = (order >> (4 * i)) as usize & 15;
             let (Some(&v), Some(&b)) = (verts.get(slot), bary.get(slot)) else {
@@ -118,9 +120,10 @@ impl Blend {
                     *entry = (v as usize, b);
                 }
                 kept += 1;
+                total += b;
             }
         }
-        rescale_to_one(out.get_mut(..kept)?);
+        divide_by_total(out.get_mut(..kept)?, total);
         Some(kept)
     }
 }

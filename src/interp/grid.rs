@@ -10,6 +10,8 @@ pub(crate) struct StartGrid {
     lower: Vec<f64>,
     cells_per_unit: Vec<f64>,
     side: usize,
+    /// The last cell coordinate along an axis, `side - 1`, as a float (for [`Self::start_k`]'s clamp).
+    top: f64,
     cells: Vec<u32>,
 }
 
@@ -38,6 +40,7 @@ impl StartGrid {
             lower: lower.to_vec(),
             cells_per_unit,
             side,
+            top: (side - 1) as f64,
             cells: Vec::new(),
         };
         if simplices == 0 {
@@ -158,7 +161,41 @@ impl StartGrid {
     /// A simplex near `z`.
     #[inline]
     pub fn start(&self, z: &[f64]) -> u32 {
-        match self.cells.get(self.cell_of(z)) {
+        self.simplex_of_cell(self.cell_of(z))
+    }
+
+    /// [`Self::start`] for a dimension `K` known at compile time (the grid's own, else it falls back
+    /// to [`Self::start`]): the axes unrolled without bounds checks, and each coordinate clamped in
+    /// floating point before its conversion, which then needs no saturating `usize` sequence. The
+    /// same cell: for `t > 0`, `⌊min(t, side − 1)⌋ = min(⌊t⌋, side − 1)`, and `t` is never NaN there.
+    #[inline(always)]
+    pub fn start_k<const K: usize>(&self, z: &[f64]) -> u32 {
+        let (Some(lower), Some(per), Some(z)) = (
+            self.lower.first_chunk::<K>(),
+            self.cells_per_unit.first_chunk::<K>(),
+            z.first_chunk::<K>(),
+        ) else {
+            return self.start(z);
+        };
+        if self.lower.len() != K {
+            return self.start(z);
+        }
+        let top = self.top;
+        let mut flat = 0usize;
+        let mut stride = 1usize;
+        for c in 0..K {
+            let t = (z[c] - lower[c]) * per[c];
+            let i = if t > 0.0 { t.min(top) as u32 } else { 0 };
+            flat += i as usize * stride;
+            stride *= self.side;
+        }
+        self.simplex_of_cell(flat)
+    }
+
+    /// The start simplex recorded for flat cell `cell` (simplex 0 where there is none).
+    #[inline(always)]
+    fn simplex_of_cell(&self, cell: usize) -> u32 {
+        match self.cells.get(cell) {
             Some(&s) if s != EMPTY => s,
             _ => 0,
         }

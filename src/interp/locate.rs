@@ -116,11 +116,11 @@ impl Complex {
         }
     }
 
-    fn locate_k<const K: usize>(&self, z: &[f64], hint: &mut Locator) -> Landing {
+    pub(crate) fn locate_k<const K: usize>(&self, z: &[f64], hint: &mut Locator) -> Landing {
         let valid = (hint.simplex as usize) < self.len_k::<K>();
         let start = match hint.batch {
             None if valid => hint.simplex,
-            None => self.grid.start(z),
+            None => self.grid.start_k::<K>(z),
             Some(BatchStart::Unrelated) => {
                 // Try the last simplex while that keeps paying off (sorted queries, an animation);
                 // every 32nd query tries it anyway, so a change of order is noticed.
@@ -140,31 +140,38 @@ impl Complex {
                     }
                 }
                 hint.repeat_score = (hint.repeat_score - 1).max(-1024);
-                self.grid.start(z)
+                self.grid.start_k::<K>(z)
             }
             Some(how) => return self.locate_batch_k::<K>(z, hint, how),
         };
-        let landing = match self.walk_k::<K>(z, start) {
+        let landing = self.walk_landing_k::<K>(z, start, hint.facet);
+        hint.simplex = landing.simplex;
+        if let Some((f, _)) = landing.outside {
+            hint.facet = f;
+        }
+        landing
+    }
+
+    /// Where a walk from `start` lands: the simplex it ends in, or, when it leaves the hull, the
+    /// nearest hull point, searched from hull facet `facet` if that is one, else from the exit.
+    #[inline(always)]
+    fn walk_landing_k<const K: usize>(&self, z: &[f64], start: u32, facet: u32) -> Landing {
+        match self.walk_k::<K>(z, start) {
             Walk::Inside(s, bary, partition) => Landing {
                 simplex: s,
                 bary,
                 outside: None,
                 partition,
             },
-            Walk::Exit(facet) => {
-                let first = if (hint.facet as usize) < self.hull.facets.len() {
-                    hint.facet
-                } else {
+            Walk::Exit(exit) => {
+                let first = if (facet as usize) < self.hull.facets.len() {
                     facet
+                } else {
+                    exit
                 };
-                self.clamp_to_hull_k::<K>(z, first, facet)
+                self.clamp_to_hull_k::<K>(z, first, exit)
             }
-        };
-        hint.simplex = landing.simplex;
-        if let Some((f, _)) = landing.outside {
-            hint.facet = f;
         }
-        landing
     }
 
     /// A batch query: the simplex reached from the last answer when it is certified to be the only one
@@ -215,7 +222,8 @@ impl Complex {
                 }
             }
         }
-        let landing = self.locate_k::<K>(z, &mut Locator::default());
+        // A fresh query's location (what `locate_k` does with a default locator), inline.
+        let landing = self.walk_landing_k::<K>(z, self.grid.start_k::<K>(z), NONE);
         hint.simplex = landing.simplex;
         landing
     }

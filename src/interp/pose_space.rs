@@ -8,7 +8,7 @@ use super::delaunay::{
     NONE, TriangulationError, lexicographic_priority, order_by_first_coordinate, triangulate,
 };
 use super::error::{BuildError, QueryError};
-use super::locate::{Locator, MAX_DIM};
+use super::locate::{Landing, Locator, MAX_DIM};
 use super::options::{BuildOptions, Extrapolation};
 use super::weights::{Row, Weights};
 
@@ -464,6 +464,26 @@ impl PoseSpace {
         }
     }
 
+    /// [`Self::normalize_into`] for `K` DOFs known at compile time (the pose space's own number).
+    #[inline(always)]
+    pub(super) fn normalize_k<const K: usize>(&self, pose: &[f64; K]) -> Option<[f64; K]> {
+        let (lower, width) = (
+            self.lower.first_chunk::<K>()?,
+            self.width.first_chunk::<K>()?,
+        );
+        let mut u = [0.0; K];
+        for c in 0..K {
+            u[c] = (pose[c] - lower[c]) / width[c];
+        }
+        Some(u)
+    }
+
+    /// Whether a query's working coordinates are its normalised ones (a full-rank space), so that
+    /// a batch may locate with the working dimension known at compile time.
+    pub(super) fn is_full_rank(&self) -> bool {
+        self.frame.is_identity() && self.complex.as_ref().is_some_and(|c| c.dim == self.dim)
+    }
+
     /// Working coordinates of a normalised point (its orthogonal projection onto the samples' subspace).
     #[inline]
     pub(super) fn project_working(&self, u: &[f64], z: &mut [f64]) {
@@ -480,6 +500,18 @@ impl PoseSpace {
         u: &[f64],
         locator: &mut Locator,
     ) -> (Blend, Location) {
+        self.blend_with(complex, u, |z| complex.locate(z, locator))
+    }
+
+    /// [`Self::blend`] with the point location `locate` of working coordinates (the complex's own,
+    /// or one for a working dimension known at compile time).
+    #[inline(always)]
+    pub(super) fn blend_with(
+        &self,
+        complex: &Complex,
+        u: &[f64],
+        locate: impl FnOnce(&[f64]) -> Landing,
+    ) -> (Blend, Location) {
         let k = complex.dim;
         // A query far outside is clamped to a box a million times the samples' size first (its
         // nearest hull point barely moves, and the arithmetic stays exact enough for the weights to
@@ -489,7 +521,7 @@ impl PoseSpace {
         let mut working = [0.0; MAX_DIM];
         let (z, off_subspace) = self.frame.working(u, &mut working[..k]);
         let off_subspace = off_subspace.sqrt();
-        let mut landing = complex.locate(z, locator);
+        let mut landing = locate(z);
         let in_subspace_distance = landing.outside.map_or(0.0, |(_, d)| d);
         let distance = exact_hypot(off_subspace, in_subspace_distance) + moved;
         if distance <= POSE_TOLERANCE {

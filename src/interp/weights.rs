@@ -215,6 +215,13 @@ impl Row {
 #[inline]
 pub(super) fn rescale_to_one(entries: &mut [(usize, f64)]) {
     let total: f64 = entries.iter().map(|e| e.1).sum();
+    divide_by_total(entries, total);
+}
+
+/// [`rescale_to_one`]'s division, for a caller that summed the entries itself, in their order, as
+/// it wrote them (the plain path): the same sum, so the same bits.
+#[inline(always)]
+pub(super) fn divide_by_total(entries: &mut [(usize, f64)], total: f64) {
     if total > 0.0 && total != 1.0 {
         entries.iter_mut().for_each(|e| e.1 /= total);
     }

@@ -79,6 +79,55 @@ fn sorted_and_unsorted_batches_match_single_queries_bit_for_bit() {
 }
 
 #[test]
+fn every_dimension_lattices_and_flat_sets_match_single_queries_bit_for_bit() {
+    // Each working dimension 1..=8 has its own compiled batch row; a lattice has co-spherical cells
+    // (virtual vertices, so the general row), and a flat set a working space of lower rank (rotated,
+    // or axis-aligned with an axis dropped), which takes the general path.
+    for d in 1..=8 {
+        let n = [0, 6, 12, 16, 20, 24, 22, 20, 18][d];
+        let space = unit_space(d, n, 400 + d as u64, Extrapolation::Fade { radius: 0.3 });
+        let mut poses = random_poses(d, 3000, 19 + d as u64, -0.3, 1.3);
+        poses.extend(poses_on_faces(&space, 500));
+        let mut batch = BatchWeights::default();
+        space.weights_batch(&poses, &mut batch);
+        assert_rows_match_singles(&space, &poses, &batch, &format!("d{d} n{n}"));
+    }
+    let lattice: Vec<Vec<f64>> = (0..16)
+        .map(|i| vec![f64::from(i % 4) / 3.0, f64::from(i / 4) / 3.0])
+        .collect();
+    let mut rng = SplitMix64::new(29);
+    let rotated: Vec<Vec<f64>> = (0..40)
+        .map(|_| {
+            let (a, b) = (rng.uniform(), rng.uniform());
+            vec![a, 0.5 * (a + b), b]
+        })
+        .collect();
+    let dropped: Vec<Vec<f64>> = rotated.iter().map(|p| vec![p[0], 0.25, p[2]]).collect();
+    for (what, samples) in [
+        ("lattice", lattice),
+        ("rotated", rotated),
+        ("dropped", dropped),
+    ] {
+        let d = samples[0].len();
+        let options = BuildOptions {
+            ranges: Some(vec![(0.0, 1.0); d]),
+            ..BuildOptions::default()
+        };
+        let space = PoseSpace::build(&samples, &options).unwrap();
+        space
+            .sanity_check()
+            .map_err(|e| format!("{what}: {e}"))
+            .unwrap();
+        let mut poses = random_poses(d, 3000, 23, -0.2, 1.2);
+        poses.extend(poses_on_faces(&space, 300));
+        poses.extend(samples.iter().flatten());
+        let mut batch = BatchWeights::default();
+        space.weights_batch(&poses, &mut batch);
+        assert_rows_match_singles(&space, &poses, &batch, what);
+    }
+}
+
+#[test]
 fn poses_on_faces_and_vertices_get_the_single_answer_in_any_order() {
     for (d, n) in [(2, 12), (2, 400), (3, 60), (4, 90), (6, 30), (5, 200)] {
         let space = unit_space(d, n, 200 + d as u64, Extrapolation::Clamp);
