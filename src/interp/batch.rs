@@ -9,10 +9,12 @@
 use super::complex::Complex;
 use super::error::QueryError;
 use super::locate::{Locator, MAX_DIM};
+use super::parallel;
 use super::pose_space::{PoseSpace, is_partition};
 use super::weights::{BatchWeights, BatchWork, Row, Table};
 
-/// Fewest queries worth a thread of their own (a thread costs tens of microseconds to start).
+/// Fewest queries worth a share of their own on rayon's pool (handing a share over costs a few
+/// microseconds there; a thread of its own cost about 55 µs to start on the 2-core VM).
 const PER_THREAD: usize = 2048;
 
 /// Fewest simplices for which a batch is sorted along the Morton curve before it is walked: below
@@ -25,17 +27,15 @@ impl PoseSpace {
     /// Weights of many poses (`dim` values each, row-major, in the DOFs' units) into `out`, one row per
     /// pose in the caller's order, each row bit for bit what [`Self::weights`] gives that pose (a
     /// pose with a non-finite value gets an empty row, as there; [`Self::batch_error`] names it). The
-    /// batch is split over the cores; on large pose spaces each share is sorted along the Morton curve
+    /// batch is split over the cores (on rayon's global pool, so no thread is started per batch; the
+    /// calling thread waits); on large pose spaces each share is sorted along the Morton curve
     /// of the start grid and walked from one answer to the next. `out` keeps its memory between
     /// batches: once warm a batch allocates nothing.
     pub fn weights_batch(&self, poses: &[f64], out: &mut BatchWeights) {
         let dim = self.dim();
         let count = poses.len() / dim;
         let poses = &poses[..count * dim];
-        let threads = std::thread::available_parallelism()
-            .map_or(1, |n| n.get())
-            .min(count / PER_THREAD)
-            .max(1);
+        let threads = parallel::cores().min(count / PER_THREAD).max(1);
         let per = count.div_ceil(threads).max(1);
         let parts = count.div_ceil(per).max(1);
         let mut work = std::mem::take(&mut out.work);
@@ -52,9 +52,9 @@ impl PoseSpace {
         if rest.is_empty() {
             self.batch_chunk(head, &mut table, &mut first[0]);
         } else {
-            std::thread::scope(|scope| {
+            rayon::scope(|scope| {
                 for (chunk, w) in chunks.zip(rest.iter_mut()) {
-                    scope.spawn(move || {
+                    scope.spawn(move |_| {
                         let mut part = std::mem::take(&mut w.table);
                         part.clear();
                         self.batch_chunk(chunk, &mut part, w);

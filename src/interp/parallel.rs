@@ -4,6 +4,10 @@
 //! so each core takes one contiguous share and computes exactly what one thread would: the results are
 //! bit for bit the same on any number of cores. Small builds stay on the calling thread, where a spawn
 //! (tens of microseconds) would cost more than it saves.
+//!
+//! Scoped threads, not rayon's pool as a batch uses: its idle workers spin for a while after a share,
+//! and on two cores that took time from the build's serial steps that follow (a build at d = 6, N = 50
+//! ran 1.10 of the time, 8 alternated pairs).
 
 /// Fewest items worth a second thread: 4,096 simplices take about 0.2 ms (d = 3) to 1 ms (d = 6) in
 /// [`super::complex::affine_maps`], against tens of microseconds to spawn.
@@ -14,10 +18,14 @@ pub(crate) fn threads_for(items: usize) -> usize {
     if items < MIN_PARALLEL_ITEMS {
         return 1;
     }
-    std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(items / (MIN_PARALLEL_ITEMS / 2))
-        .max(1)
+    cores().min(items / (MIN_PARALLEL_ITEMS / 2)).max(1)
+}
+
+/// The cores this process may use, asked once: `available_parallelism` reads the cgroup's CPU quota
+/// from files on Linux, 40 µs a call on the 2-core VM, about a tenth of a small batch.
+pub(crate) fn cores() -> usize {
+    static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
 }
 
 /// Fills `out`, `stride` values per item, by calling `fill(first_item, share)` on contiguous shares,
