@@ -10,7 +10,7 @@ pub(crate) struct StartGrid {
     lower: Vec<f64>,
     cells_per_unit: Vec<f64>,
     side: usize,
-    /// The last cell coordinate along an axis, `side - 1`, as a float (for [`Self::start_k`]'s clamp).
+    /// The last cell coordinate along an axis, `side - 1`, as a float (for [`Self::clamped_cell`]).
     top: f64,
     cells: Vec<u32>,
 }
@@ -112,9 +112,16 @@ impl StartGrid {
     /// The coordinate along axis `c` of the cell holding `z` (clamped into the grid).
     #[inline]
     fn axis_cell(&self, z: &[f64], c: usize) -> usize {
-        let t = (z[c] - self.lower[c]) * self.cells_per_unit[c];
+        self.clamped_cell((z[c] - self.lower[c]) * self.cells_per_unit[c])
+    }
+
+    /// The cell coordinate of grid position `t`, clamped into `0..side`: clamped in floating point
+    /// before the conversion, which then needs no saturating `usize` sequence (for `t > 0`,
+    /// `⌊min(t, side − 1)⌋ = min(⌊t⌋, side − 1)`; a NaN `t` gives 0).
+    #[inline(always)]
+    fn clamped_cell(&self, t: f64) -> usize {
         if t > 0.0 {
-            (t as usize).min(self.side - 1)
+            t.min(self.top) as u32 as usize
         } else {
             0
         }
@@ -165,9 +172,7 @@ impl StartGrid {
     }
 
     /// [`Self::start`] for a dimension `K` known at compile time (the grid's own, else it falls back
-    /// to [`Self::start`]): the axes unrolled without bounds checks, and each coordinate clamped in
-    /// floating point before its conversion, which then needs no saturating `usize` sequence. The
-    /// same cell: for `t > 0`, `⌊min(t, side − 1)⌋ = min(⌊t⌋, side − 1)`, and `t` is never NaN there.
+    /// to [`Self::start`]): the axes unrolled without bounds checks.
     #[inline(always)]
     pub fn start_k<const K: usize>(&self, z: &[f64]) -> u32 {
         let (Some(lower), Some(per), Some(z)) = (
@@ -180,13 +185,10 @@ impl StartGrid {
         if self.lower.len() != K {
             return self.start(z);
         }
-        let top = self.top;
         let mut flat = 0usize;
         let mut stride = 1usize;
         for c in 0..K {
-            let t = (z[c] - lower[c]) * per[c];
-            let i = if t > 0.0 { t.min(top) as u32 } else { 0 };
-            flat += i as usize * stride;
+            flat += self.clamped_cell((z[c] - lower[c]) * per[c]) * stride;
             stride *= self.side;
         }
         self.simplex_of_cell(flat)
