@@ -192,13 +192,11 @@ impl AffineFrame {
     /// common case) returns `u` itself, without a copy.
     #[inline]
     pub fn working<'a>(&self, u: &'a [f64], z: &'a mut [f64]) -> (&'a [f64], f64) {
-        match &self.projection {
-            Projection::Axes(axes) if axes.len() == self.dim && u.len() == self.dim => (u, 0.0),
-            _ => {
-                let off = self.project(u, z);
-                (&z[..self.rank.min(z.len())], off)
-            }
+        if self.is_identity() && u.len() == self.dim {
+            return (u, 0.0);
         }
+        let off = self.project(u, z);
+        (&z[..self.rank.min(z.len())], off)
     }
 
     /// The normalised point with working coordinates `z`.

@@ -125,19 +125,17 @@ impl Complex {
                 // Try the last simplex while that keeps paying off (sorted queries, an animation);
                 // every 32nd query tries it anyway, so a change of order is noticed.
                 let try_last = hint.repeat_score > -8 || hint.repeat_score % 32 == 0;
-                if valid && try_last {
-                    let bary = self.barycentric_k::<K>(hint.simplex as usize, z);
-                    if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
-                        hint.repeat_score = (hint.repeat_score + 4).min(64);
-                        let mut bary = bary;
-                        let partition = clamp_normalize(&mut bary[..=K]);
-                        return Landing {
-                            simplex: hint.simplex,
-                            bary,
-                            outside: None,
-                            partition,
-                        };
-                    }
+                if valid
+                    && try_last
+                    && let Some((bary, partition)) = self.holds_k::<K>(hint.simplex, z)
+                {
+                    hint.repeat_score = (hint.repeat_score + 4).min(64);
+                    return Landing {
+                        simplex: hint.simplex,
+                        bary,
+                        outside: None,
+                        partition,
+                    };
                 }
                 hint.repeat_score = (hint.repeat_score - 1).max(-1024);
                 self.grid.start_k::<K>(z)
@@ -198,14 +196,11 @@ impl Complex {
                     if misses >= 8 && !misses.is_multiple_of(32) {
                         None
                     } else {
-                        let mut bary = self.barycentric_k::<K>(last as usize, z);
-                        if bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
-                            let partition = clamp_normalize(&mut bary[..=K]);
+                        let held = self.holds_k::<K>(last, z);
+                        if held.is_some() {
                             hint.check_misses = 0;
-                            Some((last, bary, partition))
-                        } else {
-                            None
                         }
+                        held.map(|(bary, partition)| (last, bary, partition))
                     }
                 }
             };
@@ -226,6 +221,19 @@ impl Complex {
         let landing = self.walk_landing_k::<K>(z, self.grid.start_k::<K>(z), NONE);
         hint.simplex = landing.simplex;
         landing
+    }
+
+    /// Whether simplex `s` holds `z` (every barycentric coordinate at least `-INSIDE_TOLERANCE`):
+    /// then its coordinates, clamped and normalised, and whether they are certainly a partition
+    /// ([`clamp_normalize`]). The test on the last simplex that unrelated and batch queries make.
+    #[inline(always)]
+    fn holds_k<const K: usize>(&self, s: u32, z: &[f64]) -> Option<([f64; MAX_DIM + 1], bool)> {
+        let mut bary = self.barycentric_k::<K>(s as usize, z);
+        if !bary[..=K].iter().all(|&b| b >= -INSIDE_TOLERANCE) {
+            return None;
+        }
+        let partition = clamp_normalize(&mut bary[..=K]);
+        Some((bary, partition))
     }
 
     /// [`Self::len`] for a working dimension `K` known at compile time: a division by a constant
