@@ -89,6 +89,20 @@ pub(crate) struct Subdivision {
 /// co-spherical with it: what [`symmetric_subdivision`] merges.
 pub(crate) struct Screen(Vec<u16>);
 
+/// The [`Screen`] bit of a simplex whose barycentric map is too ill-conditioned to trust for its
+/// circumsphere: the only simplices that can be flat (see [`super::flat_hull`]). Above every
+/// neighbour slot's bit.
+const ILL_CONDITIONED: u16 = 1 << 15;
+
+impl Screen {
+    /// The simplices marked [`ILL_CONDITIONED`].
+    pub fn ill_conditioned(&self) -> Vec<usize> {
+        (0..self.0.len())
+            .filter(|&s| self.0[s] & ILL_CONDITIONED != 0)
+            .collect()
+    }
+}
+
 /// The barycentric maps of `tri` (see [`super::complex::affine_maps`]) and its co-spherical
 /// [`Screen`], in one parallel pass: each core computes the maps of its share of the simplices and
 /// then screens the same simplices with them, while they are in its cache, so the build starts one
@@ -248,6 +262,9 @@ fn screen_share(
     let mut refs: [&[f64]; MAX_ORDER] = [&[]; MAX_ORDER];
     for (i, bits) in share.iter_mut().enumerate() {
         let s = first + i;
+        if spheres[i * (k + 2) + k + 1] != 1.0 {
+            *bits |= ILL_CONDITIONED;
+        }
         for (slot, &t) in tri.neighbors_of(s).iter().enumerate() {
             if t == NONE || (t as usize) < s {
                 continue;
@@ -403,7 +420,7 @@ pub(crate) fn determinant(m: &mut [f64], n: usize) -> f64 {
 }
 
 /// Distance of `q` from the affine hull of `base`, relative to the spread of the points.
-fn relative_distance_to_affine_hull(base: &[&[f64]], q: &[f64]) -> f64 {
+pub(crate) fn relative_distance_to_affine_hull(base: &[&[f64]], q: &[f64]) -> f64 {
     let k = q.len();
     let origin = base[0];
     let mut basis: Vec<Vec<f64>> = Vec::with_capacity(base.len());

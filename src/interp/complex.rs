@@ -81,7 +81,7 @@ fn sorted_simplices(tri: &Triangulation) -> CellList {
 
 /// Why the symmetric subdivision was rejected (the plain triangulation is used instead).
 #[derive(Debug)]
-struct Inconsistent;
+pub(crate) struct Inconsistent;
 
 impl Complex {
     /// Builds the query structure from the symmetric subdivision, or from the plain triangulation if the
@@ -567,7 +567,7 @@ fn invert<const K: usize>(mut a: [[f64; K]; K]) -> [[f64; K]; K] {
 }
 
 /// Neighbours by matching facets; fails if a facet is shared by more than two simplices.
-fn facet_adjacency(simplices: &[u32], dim: usize) -> Result<Vec<u32>, Inconsistent> {
+pub(crate) fn facet_adjacency(simplices: &[u32], dim: usize) -> Result<Vec<u32>, Inconsistent> {
     let w = dim + 1;
     let count = simplices.len() / w;
     let mut neighbors = vec![NONE; simplices.len()];

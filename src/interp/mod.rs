@@ -16,6 +16,7 @@ mod delaunay;
 mod error;
 mod exact;
 mod fill;
+mod flat_hull;
 mod grid;
 mod locate;
 mod nearest;

@@ -8,6 +8,7 @@ use super::delaunay::{
     NONE, TriangulationError, lexicographic_priority, order_by_first_coordinate, triangulate,
 };
 use super::error::{BuildError, QueryError};
+use super::flat_hull::fold_hull_slivers;
 use super::locate::{Landing, Locator, MAX_DIM};
 use super::options::{BuildOptions, Extrapolation};
 use super::weights::{Row, Weights};
@@ -218,6 +219,16 @@ impl PoseSpace {
                 TriangulationError::Internal(what) => BuildError::Internal(what.into()),
             })?;
             let (affine, screen) = maps_and_screen(&tri, &working);
+            // Hull slivers left by rounding (poses on a line of the boundary) are folded away; a set
+            // in general position has none and keeps its triangulation.
+            let (tri, affine, screen) =
+                match fold_hull_slivers(&tri, &working, &priority, &screen.ill_conditioned()) {
+                    Some(folded) => {
+                        let (affine, screen) = maps_and_screen(&folded, &working);
+                        (folded, affine, screen)
+                    }
+                    None => (tri, affine, screen),
+                };
             let map = k + k * k;
             if let Some(bad) = affine
                 .chunks_exact(map)

@@ -139,9 +139,10 @@ fn ordinary_far_queries_clamp_to_the_nearest_hull_point() {
 }
 
 #[test]
-fn a_sample_a_denormal_distance_from_an_edge_is_a_build_error() {
-    // Fuzz find (csv_samples): (0.5, 1e-320) makes a triangle that cannot be inverted; a query at
-    // that very sample answered all zeros.
+fn a_sample_a_denormal_distance_from_an_edge_is_folded_onto_it() {
+    // Fuzz find (csv_samples): (0.5, 1e-320) made a triangle that cannot be inverted; a query at
+    // that very sample answered all zeros. It was a build error; now the sliver is folded away
+    // (`interp/flat_hull.rs`) and the sample is a vertex on the hull edge it lies on.
     let samples = [
         vec![0.0, 0.0],
         vec![1.0, 0.0],
@@ -149,10 +150,21 @@ fn a_sample_a_denormal_distance_from_an_edge_is_a_build_error() {
         vec![1.0, 1.0],
         vec![0.5, 1e-320],
     ];
-    let err = PoseSpace::build(&samples, &BuildOptions::default()).unwrap_err();
+    let space = PoseSpace::build(&samples, &BuildOptions::default()).unwrap();
+    space.sanity_check().unwrap();
+    for (i, pose) in samples.iter().enumerate() {
+        let w = space.weights(pose);
+        let own = w.entries().iter().find(|e| e.0 == i).map_or(0.0, |e| e.1);
+        assert!((own - 1.0).abs() < 1e-12, "sample {i}: {w:?}");
+    }
+    // Halfway along the edge from (0, 0) to the sample: those two poses, half each.
+    let w = space.weights(&[0.25, 0.0]);
+    assert_eq!(w.entries().len(), 2, "{w:?}");
     assert!(
-        matches!(&err, posespace::interp::BuildError::Degenerate { samples } if samples.contains(&4)),
-        "{err}"
+        w.entries()
+            .iter()
+            .all(|e| (e.0 == 0 || e.0 == 4) && (e.1 - 0.5).abs() < 1e-12),
+        "{w:?}"
     );
 }
 

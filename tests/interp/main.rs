@@ -14,3 +14,4 @@ mod layering;
 mod on_at_once;
 mod properties;
 mod rbf;
+mod rounded_lines;
