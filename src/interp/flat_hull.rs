@@ -34,9 +34,10 @@ use std::cmp::Ordering;
 /// any pose set a rigger means (a millionth of a degree over a 90 degree range is 1e-8).
 const FLAT_TOLERANCE: f64 = 1e-9;
 
-/// Rounds of folding; each removes every sliver it can, and a sliver uncovered by a peel is folded in
-/// the next. Lattices need a few.
-const MAX_ROUNDS: usize = 1000;
+/// Rounds of folding; each folds every sliver it can (one change around a vertex per round), and a
+/// sliver uncovered by a peel is folded in the next. A rotated 20 x 20 lattice needs 10 rounds, an
+/// 8 x 8 x 8 one 53; a set that needs more keeps its triangulation (so the cost stays bounded).
+const MAX_ROUNDS: usize = 64;
 
 /// `tri` with its flat hull simplices folded away, or `None` when it has none (or when folding them
 /// would not give a valid triangulation, which keeps the original). `points` holds `tri.dim`
@@ -60,12 +61,20 @@ pub(crate) fn fold_hull_slivers(
     let before = folder.volume(&tri.simplices);
     let mut cells = tri.simplices.clone();
     let mut changed = false;
+    let mut seen: Vec<u64> = vec![fingerprint(&cells, k)];
     for _ in 0..MAX_ROUNDS {
         let Some(next) = folder.round(&cells, priority) else {
             break;
         };
         cells = next;
         changed = true;
+        // A round may uncover as many slivers as it folds (a peel exposes the one below), so the
+        // count of slivers need not fall; a triangulation seen before means folding goes in a circle.
+        let print = fingerprint(&cells, k);
+        if seen.contains(&print) {
+            return None;
+        }
+        seen.push(print);
     }
     if !changed {
         return None;
@@ -128,6 +137,15 @@ impl Folder<'_> {
         if slivers.is_empty() {
             return None;
         }
+        // The simplices around each vertex, so that a fold looks only at its own neighbourhood.
+        let mut incident: Vec<Vec<u32>> = vec![Vec::new(); self.points.len() / self.k];
+        for (s, cell) in cells.chunks_exact(w).enumerate() {
+            for &v in cell {
+                if let Some(list) = incident.get_mut(v as usize) {
+                    list.push(s as u32);
+                }
+            }
+        }
         slivers.sort_unstable();
         let mut touched = vec![false; count];
         let mut added: Vec<u32> = Vec::new();
@@ -137,7 +155,7 @@ impl Folder<'_> {
                 continue;
             }
             let Some(change) = self
-                .star(cells, s, priority)
+                .star(cells, &incident, s, priority)
                 .or_else(|| Some(Self::peel(s)))
             else {
                 continue;
@@ -153,7 +171,7 @@ impl Folder<'_> {
             if change.removed.iter().any(|&r| touched[r]) || vertices().any(|v| moved.contains(v)) {
                 continue;
             }
-            if !self.keeps_every_vertex(cells, &touched, &change) {
+            if !keeps_every_vertex(cells, w, &incident, &touched, &change) {
                 continue;
             }
             for &r in &change.removed {
@@ -176,7 +194,13 @@ impl Folder<'_> {
     }
 
     /// Stars a vertex of sliver `s` into the face of its opposite facet that it lies on, if one does.
-    fn star(&self, cells: &[u32], s: usize, priority: &[u32]) -> Option<Change> {
+    fn star(
+        &self,
+        cells: &[u32],
+        incident: &[Vec<u32>],
+        s: usize,
+        priority: &[u32],
+    ) -> Option<Change> {
         let w = self.k + 1;
         let sliver = &cells[s * w..(s + 1) * w];
         let mut order: Vec<usize> = (0..w).collect();
@@ -199,7 +223,7 @@ impl Folder<'_> {
             if face.len() < 2 {
                 continue;
             }
-            if let Some(change) = self.star_into(cells, v, &face) {
+            if let Some(change) = self.star_into(cells, incident, v, &face) {
                 return Some(change);
             }
         }
@@ -208,13 +232,21 @@ impl Folder<'_> {
 
     /// The change that puts `v` into `face`, or `None` if a simplex holding both is not flat or a
     /// split one would not be positively oriented.
-    fn star_into(&self, cells: &[u32], v: u32, face: &[u32]) -> Option<Change> {
+    fn star_into(
+        &self,
+        cells: &[u32],
+        incident: &[Vec<u32>],
+        v: u32,
+        face: &[u32],
+    ) -> Option<Change> {
         let w = self.k + 1;
         let mut change = Change {
             removed: Vec::new(),
             added: Vec::new(),
         };
-        for (u, cell) in cells.chunks_exact(w).enumerate() {
+        for &u in incident.get(face[0] as usize)? {
+            let u = u as usize;
+            let cell = &cells[u * w..(u + 1) * w];
             if !face.iter().all(|g| cell.contains(g)) {
                 continue;
             }
@@ -242,24 +274,6 @@ impl Folder<'_> {
             removed: vec![s],
             added: Vec::new(),
         }
-    }
-
-    /// Whether every vertex of the removed simplices is still a vertex after `change`.
-    fn keeps_every_vertex(&self, cells: &[u32], touched: &[bool], change: &Change) -> bool {
-        let w = self.k + 1;
-        let mut gone = vec![false; touched.len()];
-        for &r in &change.removed {
-            gone[r] = true;
-        }
-        change.removed.iter().all(|&r| {
-            cells[r * w..(r + 1) * w].iter().all(|v| {
-                change.added.contains(v)
-                    || cells
-                        .chunks_exact(w)
-                        .enumerate()
-                        .any(|(u, cell)| !gone[u] && !touched[u] && cell.contains(v))
-            })
-        })
     }
 
     /// A vertex of `cell` that lies within [`FLAT_TOLERANCE`] (relative) of the affine hull of the
@@ -358,6 +372,28 @@ impl Folder<'_> {
     }
 }
 
+/// Whether every vertex of the simplices `change` removes from `cells` (`w` ids each, `incident`
+/// listing them around each vertex) is still a vertex after it and this round's earlier changes
+/// (`touched`).
+fn keeps_every_vertex(
+    cells: &[u32],
+    w: usize,
+    incident: &[Vec<u32>],
+    touched: &[bool],
+    change: &Change,
+) -> bool {
+    change.removed.iter().all(|&r| {
+        cells[r * w..(r + 1) * w].iter().all(|v| {
+            change.added.contains(v)
+                || incident.get(*v as usize).is_some_and(|around| {
+                    around
+                        .iter()
+                        .any(|&u| !touched[u as usize] && !change.removed.contains(&(u as usize)))
+                })
+        })
+    })
+}
+
 /// Whether every ridge of the hull (a `(k - 2)`-face of a facet with no neighbour) lies in exactly two
 /// hull facets: the boundary of the triangulated region is closed and not pinched along a ridge.
 fn hull_is_closed(cells: &[u32], neighbors: &[u32], k: usize) -> bool {
@@ -382,6 +418,23 @@ fn hull_is_closed(cells: &[u32], neighbors: &[u32], k: usize) -> bool {
         }
     }
     ridges.values().all(|&c| c == 2)
+}
+
+/// A hash of the set of simplices `cells` (`k + 1` ids each), whatever their order and slot order.
+fn fingerprint(cells: &[u32], k: usize) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut sorted: Vec<Vec<u32>> = cells
+        .chunks_exact(k + 1)
+        .map(|c| {
+            let mut c = c.to_vec();
+            sort_ids(&mut c);
+            c
+        })
+        .collect();
+    sorted.sort_unstable();
+    let mut hasher = rustc_hash::FxHasher::default();
+    sorted.hash(&mut hasher);
+    hasher.finish()
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

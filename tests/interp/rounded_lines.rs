@@ -141,4 +141,13 @@ fn lattices_on_a_slanted_hull_face_and_in_a_rotated_space_keep_every_pose_whole(
     let space = build(&rotated);
     assert_eq!(space.rank(), 3);
     assert_poses_are_whole(&space, &rotated, "rotated 3-D lattice");
+    // A full 20 x 20 lattice on the rotated plane: ten rounds of folding.
+    let plane: Vec<Vec<f64>> = (0..400)
+        .map(|i| {
+            let (a, b) = (f64::from(i % 20) / 19.0, f64::from(i / 20) / 19.0);
+            vec![a, 0.5 * (a + b), b]
+        })
+        .collect();
+    let space = build(&plane);
+    assert_poses_are_whole(&space, &plane, "rotated 20 x 20 lattice");
 }
