@@ -36,7 +36,8 @@ const FLAT_TOLERANCE: f64 = 1e-9;
 
 /// Rounds of folding; each folds every sliver it can (one change around a vertex per round), and a
 /// sliver uncovered by a peel is folded in the next. A rotated 20 x 20 lattice needs 10 rounds, an
-/// 8 x 8 x 8 one 53; a set that needs more keeps its triangulation (so the cost stays bounded).
+/// 8 x 8 x 8 one 53. After the last round what was folded is kept only if it passes the final checks,
+/// so the cost stays bounded and the result is never invalid.
 const MAX_ROUNDS: usize = 64;
 
 /// `tri` with its flat hull simplices folded away, or `None` when it has none (or when folding them
