@@ -591,6 +591,27 @@ pub(crate) fn facet_adjacency(simplices: &[u32], dim: usize) -> Result<Vec<u32>,
     Ok(neighbors)
 }
 
+/// The summed and the smallest volume (up to the factor `1/k!`) of `simplices` (`dim + 1` ids each)
+/// over `coords` (`dim` values per vertex).
+pub(crate) fn volumes(coords: &[f64], dim: usize, simplices: &[u32]) -> (f64, f64) {
+    let w = dim + 1;
+    let mut total = 0.0;
+    let mut smallest = f64::INFINITY;
+    let mut e = vec![0.0; dim * dim];
+    for v in simplices.chunks(w) {
+        for j in 1..=dim {
+            for c in 0..dim {
+                e[(j - 1) * dim + c] =
+                    coords[v[j] as usize * dim + c] - coords[v[0] as usize * dim + c];
+            }
+        }
+        let vol = determinant(&mut e, dim).abs();
+        total += vol;
+        smallest = smallest.min(vol);
+    }
+    (total, smallest)
+}
+
 /// Whether the subdivision tiles the same volume as the triangulation with no overlap.
 fn same_volume(
     coords: &[f64],
@@ -599,25 +620,7 @@ fn same_volume(
     tri: &Triangulation,
     dim: usize,
 ) -> bool {
-    let volume = |coords: &[f64], simplices: &[u32]| -> (f64, f64) {
-        let w = dim + 1;
-        let mut total = 0.0;
-        let mut smallest = f64::INFINITY;
-        let mut e = vec![0.0; dim * dim];
-        for v in simplices.chunks(w) {
-            for j in 1..=dim {
-                for c in 0..dim {
-                    e[(j - 1) * dim + c] =
-                        coords[v[j] as usize * dim + c] - coords[v[0] as usize * dim + c];
-                }
-            }
-            let vol = determinant(&mut e, dim).abs();
-            total += vol;
-            smallest = smallest.min(vol);
-        }
-        (total, smallest)
-    };
-    let (sub_volume, smallest) = volume(coords, simplices);
-    let (tri_volume, _) = volume(points, &tri.simplices);
+    let (sub_volume, smallest) = volumes(coords, dim, simplices);
+    let (tri_volume, _) = volumes(points, dim, &tri.simplices);
     smallest > 0.0 && (sub_volume - tri_volume).abs() <= 1e-9 * tri_volume
 }

@@ -22,7 +22,7 @@
 //! in general position) is returned as it came, so its every output stays the same.
 
 use super::cells::relative_distance_to_affine_hull;
-use super::complex::facet_adjacency;
+use super::complex::{facet_adjacency, volumes};
 use super::delaunay::{NONE, Triangulation};
 use super::locate::MAX_DIM;
 use super::network::sort_ids;
@@ -59,7 +59,7 @@ pub(crate) fn fold_hull_slivers(
     if !any {
         return None;
     }
-    let before = folder.volume(&tri.simplices);
+    let (before, _) = volumes(points, k, &tri.simplices);
     let mut cells = tri.simplices.clone();
     let mut changed = false;
     let mut seen: Vec<u64> = vec![fingerprint(&cells, k)];
@@ -81,7 +81,7 @@ pub(crate) fn fold_hull_slivers(
         return None;
     }
     let neighbors = facet_adjacency(&cells, k).ok()?;
-    let after = folder.volume(&cells);
+    let (after, _) = volumes(points, k, &cells);
     let all_used = {
         let mut used = vec![false; points.len() / k];
         for &v in &cells {
@@ -352,25 +352,6 @@ impl Folder<'_> {
         }
         orient(&refs[..cell.len()]) == Ordering::Greater
     }
-
-    /// The summed volumes (up to the factor `1/k!`) of `cells`.
-    fn volume(&self, cells: &[u32]) -> f64 {
-        let k = self.k;
-        let mut e = vec![0.0; k * k];
-        cells
-            .chunks_exact(k + 1)
-            .map(|v| {
-                let origin = self.point(v[0]);
-                for j in 1..=k {
-                    let p = self.point(v[j]);
-                    for c in 0..k {
-                        e[(j - 1) * k + c] = p[c] - origin[c];
-                    }
-                }
-                super::cells::determinant(&mut e, k).abs()
-            })
-            .sum()
-    }
 }
 
 /// Whether every vertex of the simplices `change` removes from `cells` (`w` ids each, `incident`
@@ -484,7 +465,11 @@ mod tests {
             k: 2,
             points: &points,
         };
-        assert!((folder.volume(&folded.simplices) - folder.volume(&tri.simplices)).abs() < 1e-15);
+        assert!(
+            (volumes(&points, 2, &folded.simplices).0 - volumes(&points, 2, &tri.simplices).0)
+                .abs()
+                < 1e-15
+        );
         for cell in folded.simplices.chunks_exact(3) {
             assert!(folder.positive(cell) && folder.flat_vertex(cell).is_none());
             assert!(
