@@ -61,14 +61,12 @@ pub(crate) fn fold_hull_slivers(
     }
     let (before, _) = volumes(points, k, &tri.simplices);
     let mut cells = tri.simplices.clone();
-    let mut changed = false;
     let mut seen: Vec<u64> = vec![fingerprint(&cells, k)];
     for _ in 0..MAX_ROUNDS {
         let Some(next) = folder.round(&cells, priority) else {
             break;
         };
         cells = next;
-        changed = true;
         // A round may uncover as many slivers as it folds (a peel exposes the one below), so the
         // count of slivers need not fall; a triangulation seen before means folding goes in a circle.
         let print = fingerprint(&cells, k);
@@ -77,7 +75,8 @@ pub(crate) fn fold_hull_slivers(
         }
         seen.push(print);
     }
-    if !changed {
+    // Only the starting triangulation seen: no round changed anything.
+    if seen.len() == 1 {
         return None;
     }
     let neighbors = facet_adjacency(&cells, k).ok()?;
